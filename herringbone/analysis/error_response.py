@@ -46,7 +46,7 @@ from herringbone.model.assembly import Model
 from herringbone.model.errors import error_harmonics
 from herringbone.results.error_response import ErrorResponseResult, error_response_dataset
 
-MODELS = ("lti", "ltv")
+MODELS = ("lti", "ltv", "ntv")
 MAX_WINDOW_CYCLES = 2048  # longest sampled window, mesh cycles
 SAMPLES_PER_CYCLE = 24
 
@@ -69,6 +69,34 @@ class MeshReceptance:
         a = np.diag(self.omega2 - w * w) + 1j * w * self.c
         return np.linalg.solve(a, self.vphi.T.astype(complex))  # (mode, mesh)
 
+    def batch(self, w: np.ndarray, rows: np.ndarray, chunk: int = 1024):
+        """``R(W)`` (freq, mesh, mesh) and ``rows H(W) V^T`` (freq, row, mesh) at ``w`` (freq,).
+
+        ``rows`` (row, dof): output operator (e.g. the housing sensor's springs).
+        """
+        w = np.asarray(w, dtype=float)
+        n_mesh = self.vphi.shape[0]
+        r = np.empty((w.size, n_mesh, n_mesh), dtype=complex)
+        t = np.empty((w.size, rows.shape[0], n_mesh), dtype=complex)
+        rphi = rows @ self.phi
+        off = self.c - np.diag(np.diag(self.c))
+        diagonal = np.abs(off).max(initial=0.0) <= 1e-12 * np.abs(self.c).max(initial=1e-300)
+        if not diagonal:
+            chunk = max(1, chunk // 8)
+        for lo in range(0, w.size, chunk):
+            ww = w[lo:lo + chunk, None]
+            if diagonal:  # proportional or modal damping: A is diagonal in the modal basis
+                x = (self.vphi.T[None] / (self.omega2 - ww**2 + 1j * ww * np.diag(self.c))
+                     [:, :, None])  # (freq, mode, mesh)
+            else:
+                a = (np.diag(self.omega2)[None] - (ww**2)[:, :, None] * np.eye(self.omega2.size)
+                     + 1j * ww[:, :, None] * self.c[None])
+                x = np.linalg.solve(a, np.broadcast_to(self.vphi.T.astype(complex),
+                                                       (ww.shape[0],) + self.vphi.T.shape))
+            r[lo:lo + chunk] = self.vphi[None] @ x
+            t[lo:lo + chunk] = rphi[None] @ x
+        return r, t
+
     def mesh_and_dofs(self, w: float):
         """``R(W)`` (mesh, mesh) and ``H(W) V^T`` (dof, mesh)."""
         x = self._inverse(w)
@@ -90,7 +118,8 @@ def _stiffness_kappa(model: Model, stagger, torque) -> dict[int, np.ndarray]:
     try:
         ks = model.mesh_excitation(torque=torque, stagger=stagger).stiffness_fluctuation()
     except ConfigError as exc:
-        raise ConfigError("mesh_model", f"'ltv' needs mesh-stiffness harmonics ({exc})") from None
+        raise ConfigError("mesh_model", "the time-varying stiffness needs mesh-stiffness "
+                          f"harmonics ({exc})") from None
     out: dict[int, np.ndarray] = {}
     for order, amp in zip(ks.harmonics, ks.amplitudes, strict=True):
         out[int(order)] = amp / 2
@@ -179,6 +208,8 @@ def error_response(
     torque: float | None = None,
     stagger: float | None = None,
     errors: Errors | None = None,
+    harmonics: int | None = None,
+    progress=None,
 ) -> ErrorResponseResult:
     """Steady-state response to the errors of ``model.gear_set`` that turn with the members.
 
@@ -187,10 +218,18 @@ def error_response(
     model : Model or GearSet
     mesh_frequency_hz : array_like, shape (mesh_frequency,)
         Mesh frequencies (> 0), Hz.
-    mesh_model : {"lti", "ltv"}
-        Constant mesh stiffness, or the time-varying stiffness of the excitation (sidebands).
+    mesh_model : {"lti", "ltv", "ntv"}
+        Constant mesh stiffness, or the time-varying stiffness of the excitation (sidebands),
+        or ``"ntv"``: the time-varying stiffness with tooth separation, solved for the
+        periodic steady state over the common period of the members' rotations
+        (:mod:`herringbone.analysis.error_periodic`).
     sidebands : int
         ``J``: lines ``mu_t + j``, ``|j| <= J`` (``"ltv"`` only).
+    harmonics : int, optional
+        ``H``: mesh harmonics of the ``"ntv"`` solve (default
+        :data:`~herringbone.analysis.error_periodic.DEFAULT_HARMONICS`).
+    progress : callable, optional
+        ``progress(done, total)`` after each mesh frequency (``"ntv"``).
     torque : float, optional
         Input torque for the static load and the stiffness load case, N m (default: the
         operating torque).
@@ -229,7 +268,9 @@ def error_response(
     dyn = _dynamic_system(gs)
     static = system.solve(t_in, h.mean, dofs=False).mesh_force
     k = model.meshes.stiffness
-    kappa = _stiffness_kappa(model, stagger, t_in) if mesh_model == "ltv" else {}
+    kappa = _stiffness_kappa(model, stagger, t_in) if mesh_model != "lti" else {}
+    if mesh_model == "ntv":
+        return _ntv(model, system, dyn, h, kappa, f, t_in, harmonics, static, progress, gs)
     offsets = list(range(-sidebands, sidebands + 1)) if kappa else [0]
     springs, fixed, rec = dyn.springs, dyn.fixed, dyn.receptance
     mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
@@ -264,3 +305,26 @@ def error_response(
                "window_mesh_cycles": int(window), "sensor_member": fixed,
                "gear_set": gs.name, "sources": ", ".join(sorted(set(h.source)))},
     ))
+
+
+def _ntv(model, system, dyn, h, kappa, f, torque, harmonics, static, progress, gs):
+    """The ``"ntv"`` model (:mod:`herringbone.analysis.error_ntv`)."""
+    from herringbone.analysis.error_ntv import ntv_result, periodic_problem, solve_sweep
+    from herringbone.analysis.error_periodic import DEFAULT_HARMONICS
+
+    count = DEFAULT_HARMONICS if harmonics is None else harmonics
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= 32:
+        raise ConfigError("harmonics", f"must be an integer 1..32, got {harmonics!r}")
+    mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
+    problem = periodic_problem(model, system, h, mu, kappa, torque, count)
+    with np.errstate(all="ignore"):
+        states, sensors = solve_sweep(problem, dyn.receptance, dyn.springs, f, progress)
+    if not all(np.isfinite(s.deflection).all() for s in states):
+        raise ConfigError("mesh_frequency_hz", "the periodic solve did not stay finite: "
+                          "mesh frequency or errors out of range")
+    return ntv_result(f, states, sensors, problem, static, system.planet_rows,
+                      model.meshes.labels,
+                      {"mesh_model": "ntv", "sidebands": 0, "torque_nm": float(torque),
+                       "common_period_mesh_cycles": int(problem.period),
+                       "window_mesh_cycles": int(problem.period), "sensor_member": dyn.fixed,
+                       "gear_set": gs.name, "sources": ", ".join(sorted(set(h.source)))})

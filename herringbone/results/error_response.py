@@ -18,7 +18,11 @@ mesh orders: ``k / Z_m`` rotation orders and their sidebands), ``mesh``, ``plane
 * ``dynamic_load_factor`` (mesh_frequency, planet): ``planet_load_max`` / mean static planet
   load; ``k_gamma_dynamic`` (mesh_frequency): its largest value over the planets;
 * ``contact_loss`` (mesh_frequency,) bool: some mesh's total force reaches zero in the
-  window (superposition is then not valid).
+  window (superposition is then not valid); with the ``ntv`` model: some mesh separates in
+  the solved periodic state;
+* ``ntv`` model only: ``separation_fraction`` (mesh_frequency, mesh), the fraction of the
+  common period each mesh is open; ``mean_mesh_force`` (mesh_frequency, mesh), the mean
+  contact force, N; ``newton_iterations``, ``converged``, ``residual`` (mesh_frequency,).
 
 Attributes ``mesh_model``, ``sidebands``, ``torque_nm``, ``common_period_mesh_cycles``,
 ``window_mesh_cycles``, ``sensor_member``, ``sources``, ``gear_set``.
@@ -35,19 +39,30 @@ from herringbone.results.base import DatasetResult
 
 
 def error_response_dataset(f, orders, force, sensor, static, planet_rows, meshes, *,
-                           window: int, samples_per_cycle: int, attrs: dict) -> xr.Dataset:
-    """Build the dataset from the lines; samples the window for maxima and contact loss."""
+                           window: int, samples_per_cycle: int, attrs: dict,
+                           solved: dict | None = None) -> xr.Dataset:
+    """Build the dataset from the lines; samples the window for maxima and contact loss.
+
+    ``solved`` (the ntv model): ``planet_load_max`` (mesh_frequency, planet) and
+    ``contact_loss`` (mesh_frequency,) of the solved periodic state replace the sampled
+    ones, and its other entries (``name: (dims, values)``) are added as variables.
+    """
     planet = np.einsum("flm,pm->flp", force, planet_rows)
     static_planet = planet_rows @ static
-    tau = np.arange(window * samples_per_cycle) / samples_per_cycle  # mesh cycles
-    rot = np.exp(2j * np.pi * np.outer(tau, orders))  # (time, line)
     n_f = len(f)
-    load_max = np.empty((n_f, planet_rows.shape[0]))
-    contact_loss = np.zeros(n_f, dtype=bool)
-    for a in range(n_f):
-        load_max[a] = static_planet + (rot @ planet[a]).real.max(axis=0)
-        total = static + (rot @ force[a]).real
-        contact_loss[a] = bool((total <= 0).any())
+    extra = dict(solved or {})
+    if solved is not None:
+        load_max = np.asarray(extra.pop("planet_load_max"), dtype=float)
+        contact_loss = np.asarray(extra.pop("contact_loss"), dtype=bool)
+    else:
+        tau = np.arange(window * samples_per_cycle) / samples_per_cycle  # mesh cycles
+        rot = np.exp(2j * np.pi * np.outer(tau, orders))  # (time, line)
+        load_max = np.empty((n_f, planet_rows.shape[0]))
+        contact_loss = np.zeros(n_f, dtype=bool)
+        for a in range(n_f):
+            load_max[a] = static_planet + (rot @ planet[a]).real.max(axis=0)
+            total = static + (rot @ force[a]).real
+            contact_loss[a] = bool((total <= 0).any())
     mean = float(static_planet.mean())
     factor = load_max / mean if mean > 0 else np.ones_like(load_max)
     data = {
@@ -63,6 +78,7 @@ def error_response_dataset(f, orders, force, sensor, static, planet_rows, meshes
         "dynamic_load_factor": (("mesh_frequency", "planet"), factor),
         "k_gamma_dynamic": (("mesh_frequency",), factor.max(axis=1)),
         "contact_loss": (("mesh_frequency",), contact_loss),
+        **extra,
     }
     coords = {"mesh_frequency": np.asarray(f, dtype=float),
               "line_order": (("line",), np.asarray(orders, dtype=float)),
@@ -89,6 +105,11 @@ class ErrorResponseResult(DatasetResult):
             "dynamic_load_factor": ds["dynamic_load_factor"].values.tolist(),
             "k_gamma_dynamic": ds["k_gamma_dynamic"].values.tolist(),
             "contact_loss": ds["contact_loss"].values.astype(bool).tolist(),
+            **({"separation_fraction": ds["separation_fraction"].values.tolist(),
+                "mean_mesh_force_n": ds["mean_mesh_force"].values.tolist(),
+                "newton_iterations": ds["newton_iterations"].values.tolist(),
+                "converged": ds["converged"].values.astype(bool).tolist()}
+               if "separation_fraction" in ds else {}),
             **{key: (value.item() if hasattr(value, "item") else value)
                for key, value in ds.attrs.items()},
         }
