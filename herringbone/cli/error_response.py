@@ -13,6 +13,7 @@ from herringbone.cli.common import (
     check_outputs,
     flag_value,
     parse_range,
+    progress_callback,
     save_figure,
     write_result,
 )
@@ -24,9 +25,11 @@ def error_response_command(
     config: str = typer.Argument(..., help="Gear-set TOML file or example:NAME"),
     mesh_freq: str = typer.Option("2000", "--mesh-freq",
                                   help="Mesh frequencies START:STOP:COUNT or VALUE, Hz (> 0)"),
-    mesh_model: str = typer.Option("lti", "--mesh-model",
-                                   help="lti (constant stiffness) or ltv (k(t): sidebands)"),
+    mesh_model: str = typer.Option(
+        "lti", "--mesh-model", help="lti (constant stiffness), ltv (k(t): sidebands) or ntv "
+        "(k(t) with tooth separation: periodic steady state over the common period)"),
     sidebands: int = typer.Option(2, "--sidebands", help="Sidebands per side (ltv), 0..12"),
+    harmonics: int = typer.Option(8, "--harmonics", help="Mesh harmonics of the ntv solve, 1..32"),
     torque: str | None = typer.Option(
         None, "--torque", help="Input torque ('2 kN*m' or plain N m; default: operating)"),
     fmt: Format = typer.Option(Format.table, "--format", help="Output format"),
@@ -38,7 +41,9 @@ def error_response_command(
 
     JSON: {"mesh_frequency_hz": [..], "line_order": [..] (mesh orders), "spectrum_n":
     [[[..]]] (indexed [frequency][line][mesh]), "planet_load_max_n", "dynamic_load_factor"
-    ([frequency][planet]), "k_gamma_dynamic", "contact_loss" ([frequency]), ...}.
+    ([frequency][planet]), "k_gamma_dynamic", "contact_loss" ([frequency]), ...}; with
+    --mesh-model ntv also "separation_fraction" ([frequency][mesh]), "mean_mesh_force_n",
+    "newton_iterations", "converged".
     """
     from herringbone.analysis.error_response import error_response
     from herringbone.api import build_model, load_gear_set
@@ -60,13 +65,22 @@ def error_response_command(
         raise ConfigError("--mesh-freq", f"{freqs.max():g} Hz is above the limit "
                           f"{MAX_MESH_FREQUENCY_HZ:g} Hz")
     torque_nm = flag_value(torque, "torque", "--torque")
-    if mesh_model not in ("lti", "ltv"):
-        raise ConfigError("--mesh-model", f"expected lti or ltv, got {mesh_model!r}")
+    if mesh_model not in ("lti", "ltv", "ntv"):
+        raise ConfigError("--mesh-model", f"expected lti, ltv or ntv, got {mesh_model!r}")
+    if not 1 <= harmonics <= 32:
+        raise ConfigError("--harmonics", f"must be 1..32, got {harmonics}")
     if not 0 <= sidebands <= 12:
         raise ConfigError("--sidebands", f"must be 0..12, got {sidebands}")
     model = build_model(load_gear_set(config))
-    result = error_response(model, freqs, mesh_model=mesh_model, sidebands=sidebands,
-                            torque=torque_nm)
+    with progress_callback("periodic solve") as progress:
+        result = error_response(model, freqs, mesh_model=mesh_model, sidebands=sidebands,
+                                torque=torque_nm, harmonics=harmonics if mesh_model == "ntv"
+                                else None, progress=progress)
+    if "converged" in result.dataset and not result.dataset["converged"].values.all():
+        bad = result.dataset["mesh_frequency"].values[~result.dataset["converged"].values]
+        typer.echo(f"warning: the periodic solve did not converge at {len(bad)} mesh "
+                   f"frequencies (first {bad[0]:g} Hz; teeth separate there): those points "
+                   "are flagged converged = false", err=True)
     write_result(result, fmt, out, result.table(), result.to_json())
     if plot is not None:
         save_figure(result.plot(), plot)
