@@ -182,7 +182,10 @@ def _draws(study: Study, base: GearSet, total: int) -> list[tuple[Parameter, np.
                 else to_si_any(p.tolerance, f"{where}.tolerance") / 3.0
             )
             if std < 0:
-                raise ConfigError(f"{where}.std", "must be >= 0")
+                from herringbone.study.checks import parameter_field
+
+                attr = "std" if p.std is not None else "tolerance"
+                raise ConfigError(parameter_field(i, p, attr), "must be >= 0")
             values = rng.normal(nominal, std, size=total)
         unit = p.unit if p.unit is not None else _unit_of([p.nominal, p.tolerance, p.std, p.low])
         out.append((p, values, unit))

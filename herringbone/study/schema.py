@@ -246,6 +246,10 @@ def load_study(source: str | Path | dict) -> Study:
     for i, parameter in enumerate(study.parameters):
         for path in parameter.all_paths:
             check_path(path, f"parameters[{i}].path")
+    from herringbone.study.checks import check_parameters
+
+    check_parameters(study, base_set)  # indices, planet numbers, NaN, signs, bands
+    for i, parameter in enumerate(study.parameters):
         if parameter.random and not isinstance(nominal_value(base_set, parameter.path), float):
             if parameter.nominal is None:
                 raise ConfigError(
