@@ -133,3 +133,25 @@ def section(report: Report, out: Path) -> None:
                   "rotation orders 1/Z_s and 1/Z_p, and their sidebands around the mesh "
                   "harmonics (left s-p1 mesh; carrier support as the housing sensor).")
     report.preformatted(dyn.table())
+    _ntv_line(report, runout, dyn)
+
+
+def _ntv_line(report: Report, runout, ltv) -> None:
+    """One line: the periodic steady state over the common period (separation allowed)."""
+    import time
+
+    from herringbone.analysis.error_response import error_response
+
+    start = time.perf_counter()
+    ntv = error_response(runout, [2000.0], mesh_model="ntv", harmonics=4).dataset
+    took = time.perf_counter() - start
+    report.text(
+        f"Periodic steady state over the common period ({ntv.attrs['common_period_mesh_cycles']}"
+        f" mesh cycles = lcm(Z_s, Z_p)) at 2 kHz, time-varying stiffness with tooth separation "
+        f"(--mesh-model ntv, 4 mesh harmonics, {ntv.attrs['time_samples']} time samples): "
+        f"K_gamma,dyn {float(ntv['k_gamma_dynamic'][0]):.4f} (superposition "
+        f"{float(ltv.dataset['k_gamma_dynamic'][0]):.4f}; the difference is the static load's "
+        "own parametric response at the mesh harmonics, which the error lines leave out), "
+        f"largest separation fraction {float(ntv['separation_fraction'].max()):.3f}, "
+        f"{int(ntv['newton_iterations'][0])} Newton steps, "
+        f"{'converged' if bool(ntv['converged'][0]) else 'NOT converged'}, {took:.1f} s.")
