@@ -123,17 +123,27 @@ class Model:
     @cached_property
     def _frame_terms(self) -> tuple[np.ndarray, np.ndarray]:
         r_c = self.kinematics.carrier
-        if r_c == 0.0:  # carrier held: no frame terms (an elastic ring's modal coordinates
-            zero = np.zeros((self.dofs.size, self.dofs.size))  # have no frame generator)
+        n = self.dofs.size
+        if r_c == 0.0:  # carrier held: no frame terms
+            zero = np.zeros((n, n))
             return zero, zero.copy()
-        J = frame_generator(self.dofs.size)  # noqa: N806
+        J = np.zeros((n, n))  # noqa: N806
+        nodes = self.dofs.n_node_dofs
+        J[:nodes, :nodes] = frame_generator(nodes)
+        ring = self.dofs.member("ring") if self.ring is not None else None
+        if ring is not None:  # the elastic rim: its own generator (herringbone.model.rim_motion)
+            J[ring, :] = 0.0
+            J[:, ring] = 0.0
         coriolis, k2 = carrier_frame_terms(self.M, self.G_spin, J, r_c)
-        if r_c != 0.0:
-            nodes = [self.dofs.node("carrier", side) for side in self.gear_set.sides]
-            k2 = k2 + r_c**2 * preload_stiffness(
-                self.dofs.size, nodes, self.geometry.planet_angles,
-                self.geometry.centre_distance, self.planet_mass,
-            )
+        if ring is not None:
+            c_ring, k_ring = self.ring.carrier_frame_terms(r_c, self.kinematics.speed("ring"))
+            coriolis[np.ix_(ring, ring)] = c_ring
+            k2[np.ix_(ring, ring)] = k_ring
+        carrier_nodes = [self.dofs.node("carrier", side) for side in self.gear_set.sides]
+        k2 = k2 + r_c**2 * preload_stiffness(
+            n, carrier_nodes, self.geometry.planet_angles,
+            self.geometry.centre_distance, self.planet_mass,
+        )
         return coriolis, k2
 
     @cached_property
@@ -426,8 +436,8 @@ def build_model(gear_set: GearSet, geometry: Geometry | None = None) -> Model:
     elements += _bearing_springs(gear_set, geometry, dofs)
     if ring is not None:
         elements += ring.elements(dofs.member("ring"))
-    if kinematics(gear_set).carrier != 0.0:
-        check_axisymmetric(elements)
+    if kinematics(gear_set).carrier != 0.0:  # an elastic ring has its own exact frame terms
+        check_axisymmetric([e for e in elements if ring is None or e.member != "ring"])
     return Model(
         gear_set=gear_set,
         geometry=geometry,

@@ -14,10 +14,11 @@ support by:
 The interface nodes (mesh and support nodes) stay physical DOFs of the model; the rest of
 the rim is represented by the fixed-interface modes below ``ring.elastic.mode_limit``
 (:mod:`herringbone.model.craig_bampton`), or kept in full with ``reduction = "none"``.
-The rim is modelled in the space-fixed frame with the carrier stationary: a turning
-carrier, whose meshes move round the rim, is refused. The spin of a turning ring (a star
-gear) acts gyroscopically on the ring's mean (rigid-body) tilt, exactly as for a rigid ring;
-the travelling-wave Coriolis terms of the rim's own bending are not modelled.
+The rim's nodes are fixed in the model's frame (space-fixed with the carrier held,
+carrier-fixed with it turning), so the meshes stay at their nodes; the rim material flows past
+them, which gives the Eulerian gyroscopic and carrier-frame terms of
+:mod:`herringbone.model.rim_motion`. With a turning carrier the ground supports, which turn
+relative to that frame, are replaced by their average over the rim's rotations.
 """
 
 from __future__ import annotations
@@ -36,6 +37,13 @@ from herringbone.kinematics import kinematics
 from herringbone.model.craig_bampton import Reduction, craig_bampton
 from herringbone.model.elements import Element, LinearSpring
 from herringbone.model.mass_properties import ring_outer_radius
+from herringbone.model.rim_motion import (
+    _rot6,
+    averaged_supports,
+    rim_generator,
+    rim_spin,
+    support_ripple,
+)
 from herringbone.model.ring_fe import (
     RimNode,
     Section,
@@ -76,11 +84,6 @@ def _sym(a: np.ndarray) -> np.ndarray:
     return (a + a.T) / 2
 
 
-def _rot6(angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.kron(np.eye(2), np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
-
-
 @dataclass(frozen=True, eq=False)
 class ElasticRing:
     """The ring substructure: full FE parts, interface, reduction and the model's view.
@@ -94,7 +97,12 @@ class ElasticRing:
     parts : dict
         ``label -> (category, group, K, M)`` full FE matrices (6 n_nodes square).
     supports : tuple
-        ``(label, group, B, k)`` support springs on full FE DOFs, ``B`` (springs, 6 n_nodes).
+        ``(label, group, B, k)`` support springs on full FE DOFs, ``B`` (springs, 6 n_nodes):
+        the ground supports, or with a turning carrier their average over the rim's turns.
+    ground_supports : tuple
+        The discrete ground supports (same form).
+    spin : scipy.sparse matrix
+        Material-frame gyroscopic matrix ``G_r`` per unit ring speed, full FE DOFs.
     reduction : Reduction
         ``q_full = reduction.T q_ring``.
     mesh_nodes : dict
@@ -113,6 +121,8 @@ class ElasticRing:
     thickness: float
     width: float
     n_elements: int
+    ground_supports: tuple = ()
+    spin: object = None
 
     @property
     def node_names(self) -> tuple[str, ...]:
@@ -178,18 +188,50 @@ class ElasticRing:
             out[6 * j + 3 : 6 * j + 6, 3:] = np.eye(3)
         return out
 
+    @cached_property
+    def generator(self) -> np.ndarray:
+        """Rotation generator ``L`` of the full rim field (:func:`rim_generator`)."""
+        return rim_generator(self.nodes, self.n_elements)
+
+    @cached_property
+    def _eulerian_spin(self) -> np.ndarray:
+        """``G_e = Pi^T (G_r - 2 M L) Pi`` on full FE DOFs (dense), ``Pi`` the M-orthogonal
+        projector off the rim's rigid turn about z: its only coupling, the centrifugal load
+        of a change of spin speed, goes with the other centrifugal terms (left out)."""
+        r = np.zeros(6 * len(self.nodes))
+        for k, p in enumerate(self.nodes):
+            r[6 * k : 6 * k + 2] = (-p.position[1], p.position[0])
+            r[6 * k + 5] = 1.0
+        mr = self.M_full @ r
+        pi = np.eye(r.size) - np.outer(r, mr) / (r @ mr)
+        return pi.T @ (self.spin.toarray() - 2 * (self.M_full @ self.generator)) @ pi
+
+    def _project(self, full: np.ndarray, skew: bool) -> np.ndarray:
+        out = self.T.T @ (full @ self.T)
+        return 0.5 * (out - out.T) if skew else 0.5 * (out + out.T)
+
     def spin_gyroscopic(self) -> np.ndarray:
-        """Gyroscopic matrix per unit ring speed, (n_ring, n_ring): the rigid-body law
-        ``J_p [[0, 1], [-1, 0]]`` on the ring's mass-weighted mean tilt ``P q``, with
-        ``P = (R^T M R)^-1 R^T M`` over the rigid motions ``R``. Exact for a rigid rim; the
-        travelling-wave (Coriolis) terms of the rim's own deformation are not modelled."""
-        r = self.rigid_motions
-        m = self.T.T @ (self.M_full @ self.T)
-        mrr = r.T @ m @ r
-        p = np.linalg.solve(mrr, r.T @ m)  # (6, n_ring)
-        g6 = np.zeros((6, 6))
-        g6[3, 4], g6[4, 3] = mrr[5, 5], -mrr[5, 5]
-        return p.T @ g6 @ p
+        """Gyroscopic matrix per unit ring speed with the nodes held in space,
+        (n_ring, n_ring): ``T^T (G_r - 2 M L) T``, the rim's material turning past the nodes
+        (travelling-wave Coriolis terms); on a rigid rim it is the rigid ring's
+        ``J_p [[0, 1], [-1, 0]]`` on the tilt."""
+        return self._project(self._eulerian_spin, skew=True)
+
+    def carrier_frame_terms(self, carrier_ratio: float, ring_ratio: float):
+        """Carrier-frame Coriolis and speed-squared stiffness of the rim per unit input
+        speed, (n_ring, n_ring) each: ``2 r_c M L`` (skew) and
+        ``r_c^2 M L^2 + r_c r_r G_e L`` (symmetric), projected on the reduction."""
+        ml = self.M_full @ self.generator
+        coriolis = self._project(2 * carrier_ratio * ml, skew=True)
+        k2 = carrier_ratio**2 * (ml @ self.generator)
+        if ring_ratio != 0.0:
+            k2 = k2 + carrier_ratio * ring_ratio * (self._eulerian_spin @ self.generator)
+        return coriolis, self._project(k2, skew=False)
+
+    def support_ripple(self) -> float:
+        """``||K_s - K_avg|| / ||K_avg||`` of the ground supports (Frobenius, full FE): the
+        support-pass ripple left out with a turning carrier."""
+        return support_ripple(self.ground_supports, self.nodes, self.n_elements)
 
     def _reduced_operator(self, full_op: np.ndarray) -> np.ndarray | None:
         """``full_op`` (orthogonal on full FE DOFs) in reduced coordinates, if it maps the
@@ -323,12 +365,7 @@ def build_elastic_ring(
 ) -> ElasticRing:
     """The ring substructure of ``gear_set`` (``ring.model = "elastic"``)."""
     el = gear_set.ring.elastic
-    if kinematics(gear_set).carrier != 0.0:
-        raise ConfigError(
-            "ring.model",
-            "an elastic ring needs a stationary carrier (operating.fixed_member = 'carrier'): "
-            "with a turning carrier the meshes move round the rim, which is not modelled",
-        )
+    turning = kinematics(gear_set).carrier != 0.0  # nodes fixed in the carrier frame
     radius, thick, width = _rim_dimensions(gear_set, geometry)
     material = el.material if el.material is not None else gear_set.material
     E, rho = material.youngs_modulus, material.density
@@ -367,10 +404,10 @@ def build_elastic_ring(
 
     rim = Section(depth=thick, width=width)
     parts = {}
+    frames = []
     for plane in rim_planes:
-        fs = assemble_frames(
-            len(nodes), rim_frames(nodes, [idx[(plane, k)] for k in range(n_el)], rim), E, G, rho
-        )
+        frames += rim_frames(nodes, [idx[(plane, k)] for k in range(n_el)], rim)
+        fs = assemble_frames(len(nodes), frames[-n_el:], E, G, rho)
         label = f"ring.rim.{plane}" if double else "ring.rim"
         parts[label] = ("ring_rim", plane if double else "rim", fs.K, fs.M)
     if double:
@@ -386,17 +423,22 @@ def build_elastic_ring(
         pairs = [
             (idx[(a, k)], idx[(b, k)]) for k in range(n_el) for a, b in (("L", "M"), ("M", "R"))
         ]
-        fs = assemble_frames(len(nodes), strip_frames(nodes, pairs, strip), E, G, rho)
+        frames += strip_frames(nodes, pairs, strip)
+        fs = assemble_frames(len(nodes), frames[-len(pairs):], E, G, rho)
         parts["ring.connecting"] = ("connecting", "ring", fs.K, fs.M)
 
     stiffness = _support_stiffness(gear_set, len(angles), radius)
-    supports = _support_springs(nodes, support_nodes, stiffness, len(nodes))
+    ground = _support_springs(nodes, support_nodes, stiffness, len(nodes))
+    # A turning carrier's frame sees the supports turn: their rotational average, spread
+    # over every rim node (docs/ring.md); the support nodes are then no interface.
+    supports = averaged_supports(ground, tuple(nodes), n_el) if turning else ground
+    held = [] if turning else support_nodes
 
     if el.reduction == "none":
         interface = np.arange(len(nodes))
         limit = None
     else:
-        interface = np.array(sorted(set(mesh_nodes.values()) | set(support_nodes)))
+        interface = np.array(sorted(set(mesh_nodes.values()) | set(held)))
         limit = el.mode_limit
     k_free = sum(p[2] for p in parts.values())
     m_full = sum(p[3] for p in parts.values())
@@ -411,5 +453,6 @@ def build_elastic_ring(
     return ElasticRing(
         nodes=tuple(nodes), interface=interface, parts=parts, supports=supports,
         reduction=reduction, mesh_nodes=mesh_nodes, radius=radius, thickness=thick,
-        width=width, n_elements=n_el,
+        width=width, n_elements=n_el, ground_supports=ground,
+        spin=rim_spin(len(nodes), frames, rho),
     )

@@ -34,13 +34,6 @@ def _config(tmp_path, extra="", name="ring.toml"):
     return str(path)
 
 
-def test_turning_carrier_is_refused(example):
-    turning = derive(example, **{"operating.fixed_member": "ring",
-                                 "carrier.support.torsional": 0.0})
-    with pytest.raises(ConfigError, match=r"^ring\.model: .*stationary carrier"):
-        build_model(elastic_variant(turning))
-
-
 @settings(max_examples=15, deadline=None)
 @given(st.integers(min_value=8, max_value=240).filter(lambda n: n % 4))
 def test_elements_missing_a_planet_node(example, n):
