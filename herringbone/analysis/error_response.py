@@ -136,9 +136,11 @@ def _sensor_rows(model: Model) -> tuple[np.ndarray, str]:
     fixed = model.gear_set.operating.fixed_member
     rows = np.zeros((2, model.dofs.size))
     found = False
+    unit = np.column_stack([model.member_motion(fixed, x, np.zeros(3)) for x in np.eye(3)[:2]])
     for e in model.elements:
         if e.category == "support" and e.member == fixed and e.group == "translational":
-            rows[:, e.dofs] += e.k[:, None] * e.B
+            # Each spring's force along its own direction (an elastic ring's are local).
+            rows[:, e.dofs] += (e.B @ unit[e.dofs]).T @ (e.k[:, None] * e.B)
             found = True
     if not found:
         raise ConfigError(f"{fixed}.support.radial",

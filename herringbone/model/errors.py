@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from herringbone.model.assembly import Model
+from herringbone.model.rim_roundness import installed_roundness
 
 
 @dataclass(frozen=True)
@@ -138,7 +139,13 @@ def error_harmonics(model: Model, errors=None) -> ErrorHarmonics:
     outward = np.stack([v[j] @ _translation(model, "ring", [math.cos(t), math.sin(t), 0.0])
                         for j, t in enumerate(psi)])
     for h in err.ring_roundness:
-        a = -outward * h.amplitude * np.exp(1j * (h.order * psi + h.phase))
+        if model.ring is None:
+            a = -outward * h.amplitude * np.exp(1j * (h.order * psi + h.phase))
+        else:  # the rim's installed out-of-round shape (herringbone.model.rim_roundness)
+            shape = np.zeros(model.dofs.size, dtype=complex)
+            shape[model.dofs.member("ring")] = installed_roundness(
+                model.ring, h.order, h.amplitude, h.phase)
+            a = -(v @ shape)
         add(-h.order * ratio["ring"], a, f"ring_roundness {h.order}")
     order = np.array([t[0] for t in terms], dtype=float)
     amplitude = (np.array([t[1] for t in terms], dtype=complex) if terms
