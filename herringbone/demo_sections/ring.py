@@ -5,7 +5,8 @@ example:sondkar2012_thin_ring (example:sondkar2012 with ``ring.model = "elastic"
 finite-element model, the families and nodal diameters of the lowest modes, the rims of
 those modes, and the maximum dynamic mesh force beside the rigid ring's. Writes
 ``ring_convergence.csv``, ``ring_modes.csv``, ``ring_response.nc`` and
-``ring_rim_shapes.nc``. About 10-15 s.
+``ring_rim_shapes.nc``; then the planetary variant (example:sondkar2012_thin_ring_planetary,
+carrier turning) as a Campbell diagram, ``ring_planetary_campbell.nc``. About 15-20 s.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from herringbone.report.html import Report
 
 EXAMPLE = "example:sondkar2012"
 THIN = "example:sondkar2012_thin_ring"
+PLANETARY = "example:sondkar2012_thin_ring_planetary"
 LIMITS_HZ = (5e3, 10e3, 20e3)
 SWEEP_HZ = np.linspace(200.0, 6000.0, 146)
 
@@ -82,3 +84,27 @@ def section(report: Report, out: Path) -> None:
                    title="Maximum dynamic mesh force: rigid and elastic ring"),
         "Forced response to the Table 2.2 transmission errors, meshes rp1L and sp1L.",
     )
+    _planetary(report, out)
+
+
+def _planetary(report: Report, out: Path) -> None:
+    """Campbell diagram of the planetary elastic ring (carrier turning)."""
+    from herringbone.analysis.campbell import campbell
+    from herringbone.api import build_model, load_gear_set
+
+    model = build_model(load_gear_set(PLANETARY))
+    result = campbell(model, np.linspace(0.0, 20000.0, 41), max_frequency_hz=3000.0)
+    result.save(out / "ring_planetary_campbell.nc")
+    report.text(
+        f"{PLANETARY}: the same rim in a planetary arrangement (ring held, carrier turning at "
+        f"{model.kinematics.carrier:.3f} of the sun speed). The rim is modelled in the carrier "
+        "frame, its material flowing past the meshes at -W_c (Coriolis 2 W_c M L and "
+        "convective W_c^2 M L^2 from the rim's exact rotation generator L); the eight "
+        "splines, which turn relative to that frame, enter by their average round the rim "
+        f"(support-pass ripple left out; its relative size ||K_s - K_avg|| / ||K_avg|| is "
+        f"{model.ring.support_ripple():.2f} for point supports on "
+        f"{model.ring.n_elements} nodes). Frequencies as seen in the carrier frame:"
+    )
+    report.preformatted(result.table(moving_only=True))
+    report.figure(result.plot(), "Campbell diagram, planetary set with the elastic ring.")
+

@@ -72,7 +72,7 @@ class MatrixElement(Element):
 
 @dataclass(frozen=True, eq=False)
 class SpinElement(Element):
-    """Gyroscopic coupling only (no stiffness, no mass): the spin of the ring's mean tilt."""
+    """Gyroscopic coupling only (no stiffness, no mass): the turning rim's Eulerian spin terms."""
 
     gyroscopic: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
