@@ -1,7 +1,8 @@
 """Benchmark: the elastic ring of sondkar2012 (build, modes, forced response) per mode limit.
 
 Run ``python benchmarks/bench_ring.py``; record the numbers in docs/ring.md. Times the full
-finite-element model beside Craig-Bampton reductions at 10, 20 and 40 kHz, and the rigid ring.
+finite-element model beside Craig-Bampton reductions at 10, 20 and 40 kHz, and the rigid ring;
+then the planetary elastic ring (turning carrier): build and a 201-speed Campbell sweep.
 """
 
 from __future__ import annotations
@@ -38,6 +39,23 @@ def main() -> None:
     for name, gear_set in cases:
         dof, build, modes, response = _time(gear_set)
         print(f"{name:<12} {dof:>5} {build:>10.2f} {modes:>10.2f} {response:>20.2f}")
+    _planetary()
+
+
+def _planetary() -> None:
+    from herringbone.analysis.campbell import campbell
+    from herringbone.api import build_model, load_gear_set, modal_analysis
+
+    for name in ("example:sondkar2012_planetary", "example:sondkar2012_thin_ring_planetary"):
+        t0 = time.perf_counter()
+        model = build_model(load_gear_set(name))
+        t1 = time.perf_counter()
+        modal = modal_analysis(model)
+        t2 = time.perf_counter()
+        campbell(model, np.linspace(0.0, 20000.0, 201), modal=modal)
+        t3 = time.perf_counter()
+        print(f"{name}: {model.dofs.size} DOF, build {t1 - t0:.2f} s, modes {t2 - t1:.2f} s, "
+              f"201-speed Campbell {t3 - t2:.2f} s")
 
 
 if __name__ == "__main__":

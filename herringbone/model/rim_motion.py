@@ -143,13 +143,10 @@ def rim_generator(nodes: tuple[RimNode, ...], n_elements: int) -> np.ndarray:
     for j, p in enumerate(nodes):
         planes.setdefault(p.plane, [None] * n_elements)[p.index] = j
     for members in planes.values():
-        turns = [_rot6(nodes[j].angle) for j in members]
-        for a, ja in enumerate(members):
-            for b, jb in enumerate(members):
-                if d[a, b] != 0.0:
-                    out[6 * ja : 6 * ja + 6, 6 * jb : 6 * jb + 6] = (
-                        -d[a, b] * turns[a] @ turns[b].T
-                    )
+        turns = np.stack([_rot6(nodes[j].angle) for j in members])  # (n_e, 6, 6)
+        blocks = -d[:, :, None, None] * np.einsum("aij,bkj->abik", turns, turns)
+        dofs = (6 * np.asarray(members)[:, None] + np.arange(6)).ravel()
+        out[np.ix_(dofs, dofs)] = blocks.transpose(0, 2, 1, 3).reshape(dofs.size, dofs.size)
     return 0.5 * (out - out.T)
 
 

@@ -172,6 +172,31 @@ def test_thin_ring_planetary_campbell_keeps_families(thin_planetary):
     assert np.max(np.abs(f1[: f0.size] / f0 - 1)) > 1e-3
     # The support-pass ripple left out: 8 point supports on 48 nodes, sqrt(48 / 8 - 1).
     assert model.ring.support_ripple() == pytest.approx(math.sqrt(5.0), rel=1e-9)
+    # Rim-dominated pairs split as the free ring's waves: the forward one (travelling with
+    # the carrier) falls, the backward one rises, by about n W_c each (first order, in the
+    # modal basis below 9 kHz; n the wave's mean nodal diameter, the closed form's -+ n W_c).
+    ring, idx = model.ring, model.dofs.member("ring")
+    keep = modes.elastic & (modes.frequency_hz < 9000.0)
+    phi, w0 = modes.shapes[:, keep], 2 * np.pi * modes.frequency_hz[keep]
+    speed = 5.0  # input rad/s
+    w_c = model.kinematics.carrier * speed
+    size = w0.size
+    a = np.block([[np.zeros((size, size)), np.eye(size)],
+                  [-(np.diag(w0**2) + speed**2 * phi.T @ model.K2 @ phi),
+                   -speed * phi.T @ model.G1 @ phi]])
+    lam, vec = np.linalg.eig(a)
+    checked = 0
+    for j in np.flatnonzero(lam.imag > 0):
+        x = phi @ vec[:size, j]
+        u = ring.T @ x[idx]
+        rim_share = np.real(u.conj() @ ring.M_full @ u) / np.real(x.conj() @ model.M @ x)
+        n = np.real(-1j * (u.conj() @ ring.M_full @ (ring.generator @ u))
+                    / (u.conj() @ ring.M_full @ u))
+        if rim_share > 0.95 and abs(n) > 1.5 and lam[j].imag < 2 * np.pi * 6000:
+            shift = (lam[j].imag - w0[np.argmin(np.abs(w0 - lam[j].imag))]) / w_c
+            assert np.sign(shift) == -np.sign(n) and abs(shift + n) < 0.05 * abs(n)
+            checked += 1
+    assert checked >= 4
 
 
 def test_axisymmetric_supports_turning_carrier_at_rest_equals_held(example):
