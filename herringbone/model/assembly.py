@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+import scipy.linalg
 
 from herringbone.config.arrangement import arrangement_notes
 from herringbone.config.schema import GearSet
@@ -127,13 +128,11 @@ class Model:
         if r_c == 0.0:  # carrier held: no frame terms
             zero = np.zeros((n, n))
             return zero, zero.copy()
-        J = np.zeros((n, n))  # noqa: N806
-        nodes = self.dofs.n_node_dofs
-        J[:nodes, :nodes] = frame_generator(nodes)
+        J = scipy.linalg.block_diag(frame_generator(self.dofs.n_node_dofs),  # noqa: N806
+                                    np.zeros((n - self.dofs.n_node_dofs,) * 2))
         ring = self.dofs.member("ring") if self.ring is not None else None
         if ring is not None:  # the elastic rim: its own generator (herringbone.model.rim_motion)
-            J[ring, :] = 0.0
-            J[:, ring] = 0.0
+            J[ring, :], J[:, ring] = 0.0, 0.0
         coriolis, k2 = carrier_frame_terms(self.M, self.G_spin, J, r_c)
         if ring is not None:
             c_ring, k_ring = self.ring.carrier_frame_terms(r_c, self.kinematics.speed("ring"))
