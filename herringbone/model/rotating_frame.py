@@ -33,7 +33,8 @@ planets' tangential motion): with it that turn is exactly neutral, as it must be
 Damping ``C = a K + b M`` acts on the carrier-frame velocities (an assumption of the model).
 An element that is neither fixed in the carrier frame (meshes, planet bearings, the carrier's
 own bodies and beams) nor axisymmetric would make the system time-periodic in this frame: it is
-refused.
+refused. An elastic ring's rim takes the same substitution with its own rotation generator
+(:mod:`herringbone.model.rim_motion`) and is not checked here.
 """
 
 from __future__ import annotations
