@@ -192,8 +192,8 @@ class Model:
     def member_motion(self, member: str, translation, rotation) -> np.ndarray:
         """DOF vector moving ``member`` rigidly, shape (dof,): every node of it translates by
         ``translation`` (3,) and turns by ``rotation`` (3,) about the member's own centre
-        (planets: their pins; others: the set's axis). An elastic ring moves all its rim
-        nodes (exact in its reduced coordinates)."""
+        (planets: their pins; others: the set's axis). An elastic ring moves its interface
+        nodes (``ElasticRing.rigid_motions``)."""
         u0, theta = np.asarray(translation, float), np.asarray(rotation, float)
         out = np.zeros(self.dofs.size)
         if member == "ring" and self.ring is not None:

@@ -179,8 +179,10 @@ class ElasticRing:
     @cached_property
     def rigid_motions(self) -> np.ndarray:
         """The six rigid-body motions (x, y, z, theta_x, theta_y, theta_z) in reduced
-        coordinates, shape (n_ring, 6): interface nodes move rigidly, modal coordinates 0
-        (exact: the constraint modes of a rigid interface motion are rigid)."""
+        coordinates, shape (n_ring, 6): interface nodes move rigidly, modal coordinates 0.
+        With a held carrier the whole rim moves rigidly (the constraint modes of a rigid
+        interface motion are rigid); with a turning carrier the averaged supports, part of
+        the reduction, hold the interior back (the mesh nodes still move exactly)."""
         out = np.zeros((self.T.shape[1], 6))
         for j, k in enumerate(self.interface):
             x, y, z = self.nodes[k].position
@@ -394,6 +396,9 @@ def build_elastic_ring(
         interface = np.array(sorted(set(mesh_nodes.values()) | set(held)))
         limit = el.mode_limit
     k_free = sum(p[2] for p in parts.values())
+    if turning:  # the averaged supports act on interior nodes: reduce with them
+        k_free = k_free + scipy.sparse.csr_matrix(
+            sum(b.T @ (k[:, None] * b) for _, _, b, k in supports))
     m_full = sum(p[3] for p in parts.values())
     boundary = (6 * interface[:, None] + np.arange(6)).ravel()
     if el.reduction == "none":

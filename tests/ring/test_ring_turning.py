@@ -211,3 +211,19 @@ def test_axisymmetric_supports_turning_carrier_at_rest_equals_held(example):
     assert np.abs(a.K - b.K).max() <= 1e-9 * np.abs(a.K).max()
     assert np.abs(a.M - b.M).max() <= 1e-12 * np.abs(a.M).max()
     assert np.array_equal(b.K_speed(0.0), b.K) and not np.any(b.G(0.0))
+
+
+@pytest.mark.slow
+def test_turning_carrier_craig_bampton_converges(capsys):
+    """The planetary elastic ring, reduced with its averaged supports: the system frequencies
+    below 3 kHz approach the full finite-element model's as the mode limit rises, within
+    0.1 % at 20 kHz (5 % if the reduction left the supports out)."""
+    import json
+
+    from herringbone.cli import main
+
+    assert main(["ring", "example:sondkar2012_thin_ring_planetary", "--limits", "10000,20000",
+                 "--max-frequency", "3000", "--format", "json"]) == 0
+    limits = json.loads(capsys.readouterr().out)["limits"]
+    assert limits[1]["max_error"] < limits[0]["max_error"]
+    assert limits[1]["max_error"] < 1e-3
