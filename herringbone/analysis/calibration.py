@@ -13,9 +13,17 @@ Identifiability at the solution, from the scaled Jacobian ``J`` (measured x para
 its singular values and rank (singular values above ``RANK_RTOL`` of the largest), the
 parameter covariance ``s^2 (J^T J)^+`` (``s`` the measurement uncertainty, relative, given
 or estimated from the residuals when there are more paired modes than parameters), the
-correlations, and per parameter whether the data determine it: not when it loads the
-null space of ``J`` (it then has no finite uncertainty), or its standard uncertainty
-exceeds its bound range.
+correlations, and per parameter whether the data determine it. A parameter is
+*identifiable* when all three hold:
+
+1. it loads no null direction of ``J`` (rank; otherwise its uncertainty is infinite);
+2. its standard uncertainty is at most its bound range;
+3. its relative standard uncertainty ``u(p) / |p|`` is at most ``max_relative_uncertainty``
+   (default :data:`MAX_RELATIVE_UNCERTAINTY`, 25 %; for a value at zero the uncertainty is
+   taken relative to the bound range instead).
+
+Without an uncertainty (not given, and no more paired modes than parameters) only the rank
+test applies.
 """
 
 from __future__ import annotations
@@ -36,6 +44,7 @@ RANK_RTOL = 1e-6
 NULL_ATOL = 1e-6  # loading of a null direction of J above which a parameter is undetermined
 MAX_PASSES = 4
 AT_BOUND = 1e-6  # scaled distance from a bound that counts as at the bound
+MAX_RELATIVE_UNCERTAINTY = 0.25  # largest u(p) / |p| of an identifiable parameter
 
 
 class _Evaluator:
@@ -99,6 +108,7 @@ def calibrate(
     vary: dict[str, tuple[float, float]],
     *,
     uncertainty_percent: float | None = None,
+    max_relative_uncertainty: float = MAX_RELATIVE_UNCERTAINTY,
     max_evaluations: int = 60,
     progress=None,
 ) -> CalibrationResult:
@@ -114,6 +124,9 @@ def calibrate(
     uncertainty_percent : float, optional
         Standard uncertainty of a measured frequency, percent. Default: estimated from the
         residuals (needs more paired modes than parameters).
+    max_relative_uncertainty : float
+        Largest relative standard uncertainty ``u(p) / |p|`` (a fraction) of a parameter
+        called identifiable (see the module docstring).
     max_evaluations : int
         Model evaluations per least-squares pass.
     progress : callable, optional
@@ -133,6 +146,8 @@ def calibrate(
             raise ConfigError("--vary", f"{p}: need LOW < HIGH, got {a:g}:{b:g}")
     if uncertainty_percent is not None and not uncertainty_percent > 0:
         raise ConfigError("--uncertainty-percent", "must be > 0")
+    if not (np.isfinite(max_relative_uncertainty) and max_relative_uncertainty > 0):
+        raise ConfigError("--identifiable-within", "must be a percentage > 0")
     start = np.array([parameter_value(gear_set, p) for p in paths])
     for path, a, b in zip(paths, low, high, strict=True):  # both bounds give a valid model
         for bound in (a, b):
@@ -184,7 +199,8 @@ def calibrate(
     f_model = groups.frequency_hz[[pairs[i] for i in meas_idx]]
     jac = ev.jacobian(u, classes, f_meas)
     residual = f_model / f_meas - 1.0
-    ident = identifiability(jac, residual, high - low, uncertainty_percent)
+    ident = identifiability(jac, residual, high - low, uncertainty_percent,
+                            value=ev.values(u), max_relative_uncertainty=max_relative_uncertainty)
     at_bound = np.where(u <= AT_BOUND, "low", np.where(u >= 1 - AT_BOUND, "high", ""))
     return CalibrationResult(
         source_gear_set=gear_set,
@@ -210,10 +226,13 @@ def calibrate(
     )
 
 
-def identifiability(jac, residual, span, uncertainty_percent=None) -> dict:
-    """Rank, singular values, uncertainty and correlation of the fitted parameters.
+def identifiability(jac, residual, span, uncertainty_percent=None, *, value=None,
+                    max_relative_uncertainty=MAX_RELATIVE_UNCERTAINTY) -> dict:
+    """Rank, singular values, uncertainty, correlation and identifiability of the parameters.
 
-    ``jac`` is ``d r / d u`` (paired, parameter) with ``u`` scaled by ``span``.
+    ``jac`` is ``d r / d u`` (paired, parameter) with ``u`` scaled by ``span``; ``value``
+    (parameter,) the fitted SI values (default: no relative-uncertainty test). The three
+    identifiability tests are in the module docstring.
     """
     m, n = jac.shape
     if m:
@@ -240,7 +259,15 @@ def identifiability(jac, residual, span, uncertainty_percent=None) -> dict:
     # A parameter in a null direction of J is undetermined: its variance is infinite there.
     undetermined = null_loading > NULL_ATOL
     std[undetermined] = np.inf
+    span = np.asarray(span, dtype=float)
+    scale = span if value is None else np.where(np.asarray(value) != 0,
+                                                np.abs(np.asarray(value, dtype=float)), span)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        relative = std / scale
+    # NaN (no uncertainty available) fails no comparison: the rank test alone decides.
     identifiable = ~undetermined & ~(std > span)
+    if value is not None:
+        identifiable &= ~(relative > max_relative_uncertainty)
     return {
         "rank": rank,
         "singular_values": s,
@@ -249,5 +276,7 @@ def identifiability(jac, residual, span, uncertainty_percent=None) -> dict:
         "sigma_percent": sigma * 100,
         "correlation": corr,
         "identifiable": identifiable,
+        "relative_uncertainty": relative,
+        "max_relative_uncertainty": float(max_relative_uncertainty),
         "null_loading": null_loading,
     }

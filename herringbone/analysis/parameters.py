@@ -149,6 +149,10 @@ def parse_assignment(gear_set: GearSet, text: str, option: str) -> tuple[str, li
         raise ConfigError(option, f"expected PATH=LOW:HIGH, got {text!r}")
     path, _, rest = text.partition("=")
     path = path.strip()
+    if not path:
+        raise ConfigError(option, f"the path before '=' is empty in {text!r}; expected "
+                                  "PATH=LOW:HIGH with PATH a dotted config path such as "
+                                  "sun.polar_inertia")
     _lookup(gear_set, path)
     parts = [p for p in rest.strip().strip("\"'").split(":")]
     if len(parts) < 2 or any(not p.strip() for p in parts):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import re
 from pathlib import Path
 
 import typer
@@ -35,6 +37,10 @@ def calibrate_command(
         None, "--uncertainty-percent",
         help="Standard uncertainty of a measured frequency, % (default: from the residuals)",
     ),
+    identifiable_within: float = typer.Option(
+        25.0, "--identifiable-within",
+        help="Largest relative standard uncertainty, %, of a parameter called identifiable",
+    ),
     write_config: Path | None = typer.Option(
         None, "--write-config", help="Write the calibrated gear set to this TOML file"
     ),
@@ -58,7 +64,7 @@ def calibrate_command(
     check_writable(write_config, "--write-config")
     gear_set = load_gear_set(config)
     data = read_measured(measured)
-    bounds = {}
+    bounds, units = {}, {}
     for text in vary:
         path, parts = parse_assignment(gear_set, text, "--vary")
         if len(parts) != 2:
@@ -69,10 +75,32 @@ def calibrate_command(
         if not low < high:
             raise ConfigError("--vary", f"{path}: LOW must be below HIGH, got {text!r}")
         bounds[path] = (low, high)
+        units[path] = display_unit(parts, (low, high))
     with progress_callback("calibration passes") as progress:
         result = calibrate(gear_set, data, bounds, uncertainty_percent=uncertainty_percent,
+                           max_relative_uncertainty=identifiable_within / 100.0,
                            progress=progress)
+    result = dataclasses.replace(result, display_units=units)
     write_result(result, fmt, out, result.table(), result.to_json())
     if write_config is not None:
         source = config if config.startswith("example:") else str(Path(config).resolve())
         emit(result.toml(source), write_config, "--write-config")
+
+
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+
+def display_unit(parts: list[str], si: tuple[float, float]) -> tuple[str, float]:
+    """The unit a --vary bound was written in and its size in SI: ``("N/um", 1e6)``.
+
+    The first bound with a unit and a non-zero number decides (``0 N/um:200 N/um`` gives
+    N/um from the second); bounds without units print in SI (``("SI", 1.0)``).
+    """
+    for text, value in zip(parts, si, strict=True):
+        match = _NUMBER.match(text.strip().strip("\"'"))
+        if match is None or not match.group(2):
+            continue
+        number = float(match.group(1))
+        if number != 0 and value != 0:
+            return match.group(2), value / number
+    return "SI", 1.0

@@ -56,6 +56,11 @@ class CalibrationResult:
     identifiable: np.ndarray
     null_loading: np.ndarray
     extra: dict = field(default_factory=dict)
+    relative_uncertainty: np.ndarray | None = None  # (parameter,) u(p) / |p|
+    max_relative_uncertainty: float = float("nan")  # identifiability threshold, fraction
+    # path -> (unit text, SI per unit): the unit the table prints a parameter in (the unit
+    # its --vary bound was given in); JSON and TOML stay SI.
+    display_units: dict = field(default_factory=dict)
 
     @property
     def residual_percent(self) -> np.ndarray:
@@ -78,6 +83,11 @@ class CalibrationResult:
             "uncertainty": {p: _finite(s) for p, s in zip(self.paths, self.uncertainty,
                                                           strict=True)},
             "uncertainty_source": self.uncertainty_source,
+            "relative_uncertainty": (
+                None if self.relative_uncertainty is None else
+                {p: _finite(r) for p, r in zip(self.paths, self.relative_uncertainty,
+                                               strict=True)}),
+            "identifiable_within_percent": _finite(100 * self.max_relative_uncertainty),
             "bounds": {p: [float(a), float(b)] for p, a, b in zip(self.paths, self.low,
                                                                    self.high, strict=True)},
             "start": {p: float(v) for p, v in zip(self.paths, self.start, strict=True)},
@@ -105,25 +115,33 @@ class CalibrationResult:
         lines = [f"calibration against {m.source}: {len(self.paired_measured)} of {len(m)} "
                  f"measured modes paired (at the start: {self.initial_paired}); "
                  f"rms residual {self.rms_history_percent[-1]:.3f} %", "",
-                 f"{'parameter':<34} {'start':>11} {'calibrated':>11} {'+-':>10} "
-                 f"{'low':>10} {'high':>10}  identifiable"]
+                 f"{'parameter':<34} {'unit':<10} {'start':>11} {'calibrated':>11} "
+                 f"{'+-':>10} {'+- %':>7} {'low':>10} {'high':>10}  identifiable"]
+        rel = (np.full(len(self.paths), np.nan) if self.relative_uncertainty is None
+               else self.relative_uncertainty)
         for j, p in enumerate(self.paths):
             flag = "yes" if self.identifiable[j] else "NO"
             bound = f" (at {self.at_bound[j]} bound)" if self.at_bound[j] else ""
-            lines.append(f"{p:<34} {self.start[j]:>11.5g} {self.value[j]:>11.5g} "
-                         f"{self.uncertainty[j]:>10.3g} {self.low[j]:>10.4g} "
-                         f"{self.high[j]:>10.4g}  {flag}{bound}")
+            unit, per = self.display_units.get(p, ("SI", 1.0))
+            start, value, std, low, high = (x / per for x in (
+                self.start[j], self.value[j], self.uncertainty[j], self.low[j], self.high[j]))
+            lines.append(f"{p:<34} {unit:<10} {start:>11.5g} {value:>11.5g} {std:>10.3g} "
+                         f"{100 * rel[j]:>7.3g} {low:>10.4g} {high:>10.4g}  {flag}{bound}")
         lines += ["", f"sensitivity rank {self.rank} of {len(self.paths)}; singular values "
                   + ", ".join(f"{s:.3g}" for s in self.singular_values)
                   + f"; uncertainty from {self.uncertainty_source}"]
+        if np.isfinite(self.max_relative_uncertainty):
+            lines.append("identifiable: in no null direction of the sensitivities, "
+                         "uncertainty within the bound range and within "
+                         f"{100 * self.max_relative_uncertainty:.3g} % of the value")
         strong = [(self.paths[a], self.paths[b], self.correlation[a, b])
                   for a in range(len(self.paths)) for b in range(a + 1, len(self.paths))
                   if np.isfinite(self.correlation[a, b]) and abs(self.correlation[a, b]) > 0.9]
         for a, b, c in strong:
             lines.append(f"correlated: {a} ~ {b} ({c:+.3f})")
-        lines += ["", f"{'meas':>4} {'f meas (Hz)':>11} {'family':<22} {'mode':>5} "
-                  f"{'f model (Hz)':>12} {'model family, symmetry':<36} {'resid %':>8}  "
-                  "U_mesh/U_sup/U_pb"]
+        lines += ["", f"{'row':>4} {'measured Hz':>11} {'measured family':<22} {'mode':>5} "
+                  f"{'model Hz':>12} {'model family, symmetry':<36} {'resid %':>8}  "
+                  "model U_mesh/U_sup/U_pb"]
         e = self.model_energy
         for j, i in enumerate(self.paired_measured):
             fam = m.family[i] or "-"

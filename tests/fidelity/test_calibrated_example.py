@@ -33,4 +33,11 @@ def test_shipped_value_is_the_least_squares_optimum():
     result = calibrate(gear_set, read_measured(TABLE), {"sun.polar_inertia": (0.002, 0.05)})
     # The TOML keeps 4 digits of the fitted value.
     assert result.value[0] == pytest.approx(gear_set.sun.polar_inertia, rel=1e-3)
-    assert bool(result.identifiable[0])
+    # With the scatter estimated from the residuals of all paired modes (the model's misfit
+    # of modes this inertia hardly moves) its relative uncertainty is above the 25 %
+    # threshold; with the published frequencies taken as good to 1 % it is well determined.
+    rel = result.relative_uncertainty[0]
+    assert bool(result.identifiable[0]) == (rel <= 0.25)
+    given = calibrate(gear_set, read_measured(TABLE), {"sun.polar_inertia": (0.002, 0.05)},
+                      uncertainty_percent=1.0)
+    assert given.relative_uncertainty[0] < 0.25 and bool(given.identifiable[0])
