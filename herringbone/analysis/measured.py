@@ -18,6 +18,13 @@ a pair needs the same family and symmetry where given, every given energy share 
 ``energy_tolerance`` and a MAC of at least ``min_mac`` where a shape is given; among the
 admissible pairs the cost adds the log frequency ratio, the energy distance and ``1 - MAC``.
 So modes pair by what they are, not by their index.
+
+Energy shares that sum to 1 are shares of the total over the categories given: the model's
+shares are renormalised over those categories before they are compared. Sondkar's Table 2.4
+gives ``U_mesh``, ``U_sup`` and ``U_pb`` summing to 1 because his total (Eq. 2.37) counts
+only these three: the connecting structure between the helices is outside it, so a mode with
+connecting-structure energy is compared by the split of the rest. Shares that do not sum to
+1 are fractions of the model's whole strain energy and are compared as they are.
 """
 
 from __future__ import annotations
@@ -45,7 +52,7 @@ ENERGY_COLUMNS = {
 }
 ENERGY_TOLERANCE = 0.15  # largest admissible difference of one energy share
 MIN_MAC = 0.6
-COMPLETE_ATOL = 0.02  # given shares summing to 1 within this leave no energy elsewhere
+COMPLETE_ATOL = 0.02  # given shares summing to 1 within this: shares of their own total
 MAX_LOG_RATIO = math.log(2.0)  # a model frequency beyond 2x (or 1/2x) is no partner
 BIG = 1e9
 
@@ -196,19 +203,19 @@ def model_groups(modal) -> ModelGroups:
 
 
 def _energy_distance(measured: MeasuredModes, i: int, groups: ModelGroups, g: int) -> float:
-    """Largest difference of an energy share; shares not given count as zero when the given
-    ones already sum to 1 (a table that names three categories leaves none for a fourth)."""
+    """Largest difference of an energy share. Given shares that sum to 1 are shares of the
+    total over the given categories (Sondkar's Eq. 2.37 leaves the connecting structure
+    out): the model's shares are renormalised over the same categories first."""
     given = {c: v[i] for c, v in measured.energy.items() if np.isfinite(v[i])}
     if not given:
         return 0.0
-    complete = abs(sum(given.values()) - 1.0) <= COMPLETE_ATOL
-    distance = 0.0
-    for category, model_share in groups.energy.items():
-        if category in given:
-            distance = max(distance, abs(model_share[g] - given[category]))
-        elif complete:
-            distance = max(distance, float(model_share[g]))
-    return distance
+    model = {c: float(groups.energy[c][g]) for c in given}
+    if abs(sum(given.values()) - 1.0) <= COMPLETE_ATOL:
+        total = sum(model.values())
+        if total <= 0.0:  # the model mode stores nothing in the given categories
+            return 1.0
+        model = {c: v / total for c, v in model.items()}
+    return max(abs(model[c] - share) for c, share in given.items())
 
 
 def _subspace_mac(measured: np.ndarray, basis: np.ndarray) -> float:

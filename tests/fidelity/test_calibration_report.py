@@ -86,3 +86,34 @@ def test_vary_with_an_empty_path_names_the_flag(tmp_path, capsys, vary):
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1
     assert "--vary" in err and "path before '=' is empty" in err
+
+
+def _groups(energy_rows, freqs):
+    from herringbone.analysis.measured import ModelGroups
+
+    n = len(freqs)
+    cats = ("mesh", "support", "planet_bearing", "connecting")
+    return ModelGroups(np.arange(n), tuple(np.array([k]) for k in range(n)), np.array(freqs),
+                       np.array(["rotational-axial"] * n), np.array(["antisymmetric"] * n),
+                       {c: np.array([row[j] for row in energy_rows]) for j, c in
+                        enumerate(cats)}, np.arange(n))
+
+
+def test_shares_summing_to_one_compare_without_the_connecting_structure():
+    """Table 2.4's shares are of U = U_sup + U_mesh + U_pb (Sondkar Eq. 2.37): a model mode
+    with 57 % connecting-structure energy and mesh : bearing = 0.40 : 0.03 has the signature
+    0.93 / 0.00 / 0.07 of the three."""
+    from herringbone.analysis.measured import pair_modes, parse_measured
+
+    groups = _groups([(0.40, 0.0, 0.03, 0.57)], [1850.0])
+    table = parse_measured("frequency_hz,family,U_mesh,U_sup,U_pb\n1902,in-phase,0.93,0,0.07\n")
+    assert pair_modes(table, None, groups)[0] == {0: 0}
+    # The same mode against shares that do not sum to 1 (fractions of the whole energy):
+    # compared as they are, so 0.93 of the whole is not 0.40.
+    partial = parse_measured("frequency_hz,family,U_mesh\n1902,in-phase,0.93\n")
+    assert pair_modes(partial, None, groups)[0] == {}
+    assert pair_modes(parse_measured("frequency_hz,U_mesh\n1902,0.45\n"), None, groups)[0] \
+        == {0: 0}
+    # Renormalised, the split still has to match: 0.20 : 0.23 is 0.47 / 0.53.
+    other = _groups([(0.20, 0.0, 0.23, 0.57)], [1850.0])
+    assert pair_modes(table, None, other)[0] == {}
