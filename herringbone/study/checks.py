@@ -27,9 +27,18 @@ def parameter_field(i: int, parameter, attr: str) -> str:
 
 
 def _si(value, field: str) -> float:
-    from herringbone.study.cases import to_si_any
+    """Number (SI) or unit string to an SI float, whatever its dimension."""
+    if isinstance(value, bool):
+        raise ConfigError(field, f"expected a number or a quantity, got {value!r}")
+    if isinstance(value, int | float):
+        return float(value)
+    from herringbone.units import registry
 
-    return to_si_any(value, field)
+    try:
+        q = registry().Quantity(str(value).strip())
+        return float(q.to_base_units().magnitude)
+    except Exception:  # pint raises several parser errors; all mean "not a quantity"
+        raise ConfigError(field, f"cannot parse {value!r} as a quantity") from None
 
 
 def _finite(i, p) -> None:
