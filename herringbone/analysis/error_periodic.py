@@ -24,7 +24,10 @@ analysed back (FFT). It is solved by a semi-smooth Newton method whose steps are
 GMRES with the exact Jacobian-vector product ``v - R FFT[(kbar - k h) IFFT v]`` (``h`` the
 contact flags on the grid), preconditioned per harmonic by ``(I - R_n diag(g))^-1`` with ``g``
 the time average of ``kbar - k h`` (the averaged Jacobian), and a backtracking line search.
-Convergence: ``|residual| <= NEWTON_TOL |U|``.
+Convergence: ``|residual| <= NEWTON_TOL |U|``. It converges in a few steps where every mesh
+stays in contact (the linear time-varying problem); where teeth separate the iteration as built
+stalls (ill-conditioned Jacobian where a planet nearly floats, cycling contact sets) and the
+point is returned with ``converged`` False (docs/load_sharing.md).
 """
 
 from __future__ import annotations

@@ -24,7 +24,9 @@ The static part is the load sharing with the errors that do not turn (pins, thic
 apex), solved with contact loss. The dynamic planet load (sun-planet force summed over the
 sides) is sampled over the common period of the lines (``lcm`` of the rotation periods, up to
 :data:`MAX_WINDOW_CYCLES` mesh cycles); ``contact_loss`` flags where the total mesh force
-reaches zero, where superposition stops being valid (use the NTV model there).
+reaches zero, where superposition stops being valid. ``"ntv"`` solves the periodic steady
+state over that common period with tooth separation instead
+(:mod:`herringbone.analysis.error_periodic`).
 A housing sensor reads the fixed member's support force (x and y).
 """
 
