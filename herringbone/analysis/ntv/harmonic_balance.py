@@ -27,6 +27,7 @@ basis ``[X_0, Re X_1..X_H, Im X_1..X_H]``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -183,6 +184,14 @@ class Basis:
         return x
 
 
+@lru_cache(maxsize=8)
+def _rotation(n_orders: int) -> np.ndarray:
+    """``exp(i l tau)`` at the fine phases, (time, order), l = 0..n-1 (read-only)."""
+    rot = np.exp(1j * np.outer(fine_phase(N_FINE), np.arange(n_orders)))
+    rot.flags.writeable = False
+    return rot
+
+
 @dataclass
 class HbPoint:
     """Solution at one mesh frequency: complex ``U_l`` (order, mesh) of ``u = V q``.
@@ -198,17 +207,20 @@ class HbPoint:
     forces: np.ndarray | None = None
 
     def state(self, system: NtvSystem, mesh_frequency_hz: float,
-              transfer: np.ndarray | None = None) -> PeriodicState:
+              transfer: np.ndarray | None = None,
+              element_harmonics: np.ndarray | None = None) -> PeriodicState:
         """Fine-grid samples of the steady state (:class:`PeriodicState`).
 
         ``transfer`` (order, row, mesh), ``T_l`` of :meth:`Receptance.evaluate` for the same
         harmonic count: the output rows' dynamic part ``sum_(l>=1) Re T_l N_l e^(i l tau)``
-        is sampled too (``element_max`` of the state).
+        is sampled too (``element_max`` of the state). ``element_harmonics`` (order, row):
+        ``T_l N_l`` given directly instead (order 0 ignored).
         """
-        orders = np.arange(self.coefficients.shape[0])
-        rot = np.exp(1j * np.outer(fine_phase(N_FINE), orders))
+        rot = _rotation(self.coefficients.shape[0])
         elements = None
-        if transfer is not None and self.forces is not None:
+        if element_harmonics is not None:
+            elements = (rot[:, 1:] @ element_harmonics[1:]).real
+        elif transfer is not None and self.forces is not None:
             g = np.einsum("lrm,lm->lr", transfer[1:], self.forces[1:])  # (order, row)
             elements = (rot[:, 1:] @ g).real
         return PeriodicState.from_motion(system, (rot @ self.coefficients).real,
@@ -263,12 +275,18 @@ class HarmonicBalance:
         g_v = s.kbar - self._k * h
         return self._p @ n, (g_u, g_v)
 
-    def _apply(self, r: np.ndarray, n: np.ndarray) -> np.ndarray:
-        """``R N`` in the real layout, (basis, mesh)."""
+    def _apply(self, r, n: np.ndarray) -> np.ndarray:
+        """``R N`` in the real layout, (basis, mesh); ``r`` an (order, mesh, mesh) array or
+        an operator with ``static`` and ``apply`` (:class:`~herringbone.analysis.ntv.poles.
+        MeshReceptance`)."""
         h = self.basis.n_harmonics
         out = np.empty_like(n)
-        out[0] = r[0].real @ n[0]
-        c = np.einsum("lij,lj->li", r[1:], n[1 : h + 1] + 1j * n[h + 1 :])
+        if isinstance(r, np.ndarray):
+            out[0] = r[0].real @ n[0]
+            c = np.einsum("lij,lj->li", r[1:], n[1 : h + 1] + 1j * n[h + 1 :])
+        else:
+            out[0] = r.static @ n[0]
+            c = r.apply(n[1 : h + 1] + 1j * n[h + 1 :])
         out[1 : h + 1], out[h + 1 :] = c.real, c.imag
         out[0] += self._static
         return out
@@ -282,6 +300,7 @@ class HarmonicBalance:
         s = self.system
         hh = self.basis.n_harmonics
         g_u, g_v = g
+        r = r if isinstance(r, np.ndarray) else r.dense()
         # Per mesh j: P diag(g_j) E, one batched BLAS product, shape (mesh, basis, basis).
         t = np.matmul(self._p[None] * g_u.T[:, None, :], self._e)
         pgv = np.matmul(self._p[None] * g_v.T[:, None, :], self._e)
@@ -293,8 +312,12 @@ class HarmonicBalance:
         rt[1 : hh + 1], rt[hh + 1 :] = z.real, z.imag
         return np.eye(nb * nm) - rt.reshape(nb * nm, nb * nm)
 
+    chord = None  # a Chord (herringbone.analysis.ntv.chord): reused Newton matrices
+
     def solve_linear(self, r: np.ndarray, w: float) -> HbPoint:
         """The linear time-varying solution (full contact), one linear solve."""
+        if self.chord is not None:
+            return self.chord.solve_linear(r, w)
         shape = (self.basis.size, self.system.kbar.size)
         x0 = np.zeros(shape)
         contact = np.ones_like(self._k, dtype=bool)
@@ -305,6 +328,8 @@ class HarmonicBalance:
 
     def newton(self, x, r, w, eps, max_iter=NEWTON_MAX_ITER):
         """Damped Newton at smoothing ``eps``; returns (x, converged, iterations)."""
+        if self.chord is not None:
+            return self.chord.newton(x, r, w, eps, max_iter)
         shape = x.shape
         res, g = self.residual(x, r, w, eps=eps)
         norm = np.linalg.norm(res)
@@ -375,14 +400,21 @@ class HbSweep:
 def hb_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
              linear_harmonics: int = LINEAR_HARMONICS,
              nonlinear_harmonics: int = NONLINEAR_HARMONICS,
-             rows: np.ndarray | None = None) -> HbSweep:
+             rows: np.ndarray | None = None, fast: bool = True) -> HbSweep:
     """Harmonic balance over a sweep; points where Newton fails come back as ``None``.
 
     ``rows`` (row, dof): output operator (stacked element springs) whose dynamic part is
     recovered from the mesh-space forces, ``rows q_l = rows H(l w) V^T N_l``, and reported
-    as the states' ``element_max``.
+    as the states' ``element_max``. ``fast``: pole-residue receptances and Newton matrices
+    reused along the sweep (:func:`herringbone.analysis.ntv.chord.fast_sweep`, the same
+    solutions to the Newton tolerance); False: block solves and a fresh Newton matrix
+    every step (the reference).
     """
     freqs = np.asarray(mesh_frequency_hz, dtype=float)
+    if fast:
+        from herringbone.analysis.ntv.chord import fast_sweep
+
+        return fast_sweep(system, freqs, progress, linear_harmonics, nonlinear_harmonics, rows)
     receptance = Receptance(system, rows=rows)
     linear = HarmonicBalance(system, linear_harmonics)
     solvers = {}  # harmonic count -> HarmonicBalance, built on first separation

@@ -24,6 +24,20 @@ def fine_phase(n: int = N_FINE) -> np.ndarray:
     return 2 * np.pi * np.arange(n) / n
 
 
+_SAMPLES: dict = {}  # id(excitation) -> (excitation, n, te, k): a sweep reuses them
+
+
+def _samples(exc, n: int):
+    """TE and stiffness of ``exc`` at ``fine_phase(n)``, (time, mesh) each (cached)."""
+    hit = _SAMPLES.get(id(exc))
+    if hit is None or hit[0] is not exc or hit[1] != n:
+        phase = fine_phase(n)
+        if len(_SAMPLES) > 16:
+            _SAMPLES.clear()
+        hit = _SAMPLES[id(exc)] = (exc, n, exc.te_samples(phase), exc.stiffness_samples(phase))
+    return hit[2], hit[3]
+
+
 @dataclass(frozen=True)
 class PeriodicState:
     """Steady state over one mesh period at ``N_FINE`` phases.
@@ -51,13 +65,12 @@ class PeriodicState:
         ``elements`` (time, component): element spring forces at the same phases (any
         constant offset; only the fluctuation about the period mean is kept).
         """
-        phase = fine_phase(u.shape[0])
-        exc = system.excitation
-        p = u - exc.te_samples(phase)
+        te, k = _samples(system.excitation, u.shape[0])
+        p = u - te
         peak = None
         if elements is not None:
             peak = np.abs(elements - elements.mean(axis=0)).max(axis=0)
-        return cls(np.where(p > 0, exc.stiffness_samples(phase) * p, 0.0), p, peak)
+        return cls(np.where(p > 0, k * p, 0.0), p, peak)
 
     def harmonics(self, n_harmonics: int) -> np.ndarray:
         """``F_l`` for l = 0..n (``f = Re sum F_l exp(i l tau)``), shape (order, mesh)."""
