@@ -74,6 +74,7 @@ def ntv_response(
     checks: str = "separated",
     regime_check: bool = False,
     regime_periods: int | None = None,
+    fast: bool = True,
 ) -> NtvResult:
     """Periodic steady-state NTV response over a mesh-frequency sweep.
 
@@ -107,6 +108,10 @@ def ntv_response(
         (``hb_force_max`` keeps them). Costly: ``regime_periods`` BDF periods per point.
     regime_periods : int, optional
         Mesh periods of each regime check (default ``REGIME_PERIODS``).
+    fast : bool
+        Harmonic balance only: the fast sweep (reused Newton matrices, pole-residue
+        receptances; :mod:`~herringbone.analysis.ntv.chord`), default; False runs the
+        reference linear algebra (the same solutions to the Newton tolerance, slower).
 
     Returns
     -------
@@ -138,7 +143,7 @@ def ntv_response(
     # (4-5x slower on a busy 2-core machine), so one thread inside, the caller's restored.
     with threadpool_limits(limits=1, user_api="blas"):
         result = _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
-                        checks)
+                        checks, fast)
         if regime_check:
             result = _regimes(model, result, mesh_model, torque, stagger, gyroscopic,
                               regime_periods)
@@ -165,7 +170,7 @@ def _regimes(model, result, mesh_model, torque, stagger, gyroscopic, periods) ->
 
 
 def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
-           checks="separated") -> NtvResult:
+           checks="separated", fast=True) -> NtvResult:
     from herringbone.analysis.ntv.checks import PointChecks, check_sweep, check_variables
 
     system = ntv_system(model, mesh_model, torque=torque, stagger=stagger,
@@ -177,7 +182,7 @@ def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
     if method == "hb":
         from herringbone.analysis.ntv.harmonic_balance import Receptance, hb_sweep
 
-        sweep = hb_sweep(system, f, progress=progress, rows=rows)
+        sweep = hb_sweep(system, f, progress=progress, rows=rows, fast=fast)
         states, converged = list(sweep.states), sweep.converged.copy()
         point_checks = check_sweep(system, Receptance(system, rows=rows), f, states,
                                    sweep.coefficients, checks)
