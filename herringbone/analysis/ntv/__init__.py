@@ -185,7 +185,7 @@ def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
         sweep = hb_sweep(system, f, progress=progress, rows=rows, fast=fast)
         states, converged = list(sweep.states), sweep.converged.copy()
         point_checks = check_sweep(system, Receptance(system, rows=rows), f, states,
-                                   sweep.coefficients, checks)
+                                   sweep.coefficients, checks, fast=fast)
         periods, periodic = np.zeros(f.size, dtype=int), np.zeros(f.size, dtype=bool)
         failed = [i for i, s in enumerate(states) if s is None]
         if failed:

@@ -53,7 +53,8 @@ class PointChecks:
 
 
 def refine_harmonics(system, receptance, mesh_frequency_hz: float, coefficients: np.ndarray,
-                     tol: float = HARMONIC_TOL, max_harmonics: int = MAX_HARMONICS):
+                     tol: float = HARMONIC_TOL, max_harmonics: int = MAX_HARMONICS,
+                     fast: bool = True):
     """Double the harmonic count until the mesh forces settle.
 
     Parameters
@@ -63,6 +64,9 @@ def refine_harmonics(system, receptance, mesh_frequency_hz: float, coefficients:
     mesh_frequency_hz : float
     coefficients : ndarray of complex, shape (order, mesh)
         The solution to check.
+    fast : bool
+        Newton matrices reused (:class:`~herringbone.analysis.ntv.chord.Chord`); False:
+        a fresh one every step (the reference).
 
     Returns
     -------
@@ -82,6 +86,10 @@ def refine_harmonics(system, receptance, mesh_frequency_hz: float, coefficients:
     while 2 * h <= max_harmonics:
         h *= 2
         hb = HarmonicBalance(system, h, n_time=8 * h)
+        if fast:  # the same solutions to the Newton tolerance, fewer factorisations
+            from herringbone.analysis.ntv.chord import Chord
+
+            hb.chord = Chord(hb)
         r, transfer = receptance.evaluate(mesh_frequency_hz, h)
         x0 = hb.basis.from_complex(coefficients)
         if (hb._e @ x0 - hb._te > 0).all():  # no separation near: the exact linear solve
@@ -113,7 +121,7 @@ def _force_max(system, coefficients: np.ndarray) -> np.ndarray:
 
 
 def check_sweep(system, receptance, freqs: np.ndarray, states: list, coefficients: list,
-                checks: str = "separated", progress=None):
+                checks: str = "separated", progress=None, fast: bool = True):
     """Run the checks on an HB sweep; replaces refined points in ``states`` in place.
 
     ``coefficients`` (per point ``U_l`` or None where HB failed). Returns
@@ -128,7 +136,7 @@ def check_sweep(system, receptance, freqs: np.ndarray, states: list, coefficient
     for n, i in enumerate(todo):
         f = float(freqs[i])
         point, transfer, change, adequate = refine_harmonics(system, receptance, f,
-                                                             coefficients[i])
+                                                             coefficients[i], fast=fast)
         coeffs = coefficients[i]
         if point is not None:
             coeffs = point.coefficients
