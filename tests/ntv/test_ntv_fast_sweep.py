@@ -1,6 +1,6 @@
 """The fast harmonic-balance sweep (chord steps, GMRES, pole receptances) equals the reference.
 
-The reference is ``hb_sweep(fast=False)``: block-solve receptances and a fresh Newton matrix
+The reference is ``hb_sweep``: block-solve receptances and a fresh Newton matrix
 every step. Both solve the same residual to the same tolerance (Newton ``1e-10`` relative;
 the fast full-contact solves to ``1e-12``), so every point must agree to a few times the
 Newton tolerance times the conditioning; 1e-8 of the largest coefficient is the limit.
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from herringbone.analysis.ntv import ntv_response, ntv_system
-from herringbone.analysis.ntv.chord import _gmres
+from herringbone.analysis.ntv.chord import _gmres, fast_sweep
 from herringbone.analysis.ntv.harmonic_balance import Receptance, hb_sweep
 from herringbone.analysis.ntv.poles import PoleReceptance
 
@@ -20,8 +20,8 @@ TOL = 1e-8
 
 
 def _compare(system, freqs, rows=None):
-    ref = hb_sweep(system, freqs, rows=rows, fast=False)
-    fast = hb_sweep(system, freqs, rows=rows, fast=True)
+    ref = hb_sweep(system, freqs, rows=rows)
+    fast = fast_sweep(system, freqs, rows=rows)
     np.testing.assert_array_equal(fast.converged, ref.converged)
     np.testing.assert_array_equal(fast.nonlinear, ref.nonlinear)
     for i, (a, b) in enumerate(zip(ref.coefficients, fast.coefficients, strict=True)):

@@ -180,9 +180,10 @@ def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
     rows = model.element_operator(springs) if springs else None
     fallback = np.zeros(f.size, dtype=bool)
     if method == "hb":
+        from herringbone.analysis.ntv.chord import fast_sweep
         from herringbone.analysis.ntv.harmonic_balance import Receptance, hb_sweep
 
-        sweep = hb_sweep(system, f, progress=progress, rows=rows, fast=fast)
+        sweep = (fast_sweep if fast else hb_sweep)(system, f, progress=progress, rows=rows)
         states, converged = list(sweep.states), sweep.converged.copy()
         point_checks = check_sweep(system, Receptance(system, rows=rows), f, states,
                                    sweep.coefficients, checks, fast=fast)

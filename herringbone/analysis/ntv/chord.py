@@ -1,7 +1,7 @@
 """The fast harmonic-balance sweep: reused Newton matrices and pole-residue receptances.
 
-Same equations, residuals and convergence tests as
-:func:`herringbone.analysis.ntv.harmonic_balance.hb_sweep` with ``fast=False``; only the
+Same equations, residuals and convergence tests as the reference
+:func:`herringbone.analysis.ntv.harmonic_balance.hb_sweep`; only the
 linear algebra is cheaper, so every point equals the reference to the Newton tolerance:
 
 * **chord steps**: the LU factors of the Newton matrix ``I - R dN/dx`` are kept and reused
@@ -27,7 +27,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg.lapack import dgetrf, dgetrs
 
-from herringbone.analysis.ntv.harmonic_balance import HarmonicBalance, HbPoint, HbSweep
+from herringbone.analysis.ntv.harmonic_balance import (
+    LINEAR_HARMONICS,
+    NONLINEAR_HARMONICS,
+    HarmonicBalance,
+    HbPoint,
+    HbSweep,
+)
 from herringbone.analysis.ntv.operator import NtvSystem
 from herringbone.analysis.ntv.poles import PoleReceptance
 
@@ -227,10 +233,13 @@ def chord_solver(system: NtvSystem, n_harmonics: int, n_time: int | None = None)
     return hb
 
 
-def fast_sweep(system: NtvSystem, freqs: np.ndarray, progress=None, linear_harmonics: int = 12,
-               nonlinear_harmonics: int = 16, rows: np.ndarray | None = None) -> HbSweep:
+def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
+               linear_harmonics: int = LINEAR_HARMONICS,
+               nonlinear_harmonics: int = NONLINEAR_HARMONICS,
+               rows: np.ndarray | None = None) -> HbSweep:
     """:func:`~herringbone.analysis.ntv.harmonic_balance.hb_sweep` (same arguments and
-    outcomes) with chord steps and pole-residue receptances."""
+    outcomes) with chord steps, GMRES and pole-residue receptances."""
+    freqs = np.asarray(mesh_frequency_hz, dtype=float)
     poles = PoleReceptance(system, rows=rows)
     blocks = poles.blocks  # separated points: the block solves (few points, more orders)
     linear = chord_solver(system, linear_harmonics)

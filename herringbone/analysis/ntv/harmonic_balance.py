@@ -213,8 +213,7 @@ class HbPoint:
 
         ``transfer`` (order, row, mesh), ``T_l`` of :meth:`Receptance.evaluate` for the same
         harmonic count: the output rows' dynamic part ``sum_(l>=1) Re T_l N_l e^(i l tau)``
-        is sampled too (``element_max`` of the state). ``element_harmonics`` (order, row):
-        ``T_l N_l`` given directly instead (order 0 ignored).
+        is sampled too (``element_max``); or ``element_harmonics`` ``T_l N_l`` (order, row).
         """
         rot = _rotation(self.coefficients.shape[0])
         elements = None
@@ -229,6 +228,8 @@ class HbPoint:
 
 class HarmonicBalance:
     """Mesh-space harmonic balance for one :class:`NtvSystem` and harmonic count."""
+
+    chord = None  # a Chord (herringbone.analysis.ntv.chord): reused Newton matrices
 
     def __init__(self, system: NtvSystem, n_harmonics: int, n_time: int | None = None):
         exc = system.excitation
@@ -276,9 +277,8 @@ class HarmonicBalance:
         return self._p @ n, (g_u, g_v)
 
     def _apply(self, r, n: np.ndarray) -> np.ndarray:
-        """``R N`` in the real layout, (basis, mesh); ``r`` an (order, mesh, mesh) array or
-        an operator with ``static`` and ``apply`` (:class:`~herringbone.analysis.ntv.poles.
-        MeshReceptance`)."""
+        """``R N`` in the real layout, (basis, mesh); ``r`` (order, mesh, mesh) or a
+        :class:`~herringbone.analysis.ntv.poles.MeshReceptance`."""
         h = self.basis.n_harmonics
         out = np.empty_like(n)
         if isinstance(r, np.ndarray):
@@ -312,11 +312,9 @@ class HarmonicBalance:
         rt[1 : hh + 1], rt[hh + 1 :] = z.real, z.imag
         return np.eye(nb * nm) - rt.reshape(nb * nm, nb * nm)
 
-    chord = None  # a Chord (herringbone.analysis.ntv.chord): reused Newton matrices
-
     def solve_linear(self, r: np.ndarray, w: float) -> HbPoint:
         """The linear time-varying solution (full contact), one linear solve."""
-        if self.chord is not None:
+        if self.chord is not None:  # the fast path (herringbone.analysis.ntv.chord)
             return self.chord.solve_linear(r, w)
         shape = (self.basis.size, self.system.kbar.size)
         x0 = np.zeros(shape)
@@ -400,21 +398,15 @@ class HbSweep:
 def hb_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
              linear_harmonics: int = LINEAR_HARMONICS,
              nonlinear_harmonics: int = NONLINEAR_HARMONICS,
-             rows: np.ndarray | None = None, fast: bool = True) -> HbSweep:
+             rows: np.ndarray | None = None) -> HbSweep:
     """Harmonic balance over a sweep; points where Newton fails come back as ``None``.
 
     ``rows`` (row, dof): output operator (stacked element springs) whose dynamic part is
     recovered from the mesh-space forces, ``rows q_l = rows H(l w) V^T N_l``, and reported
-    as the states' ``element_max``. ``fast``: pole-residue receptances and Newton matrices
-    reused along the sweep (:func:`herringbone.analysis.ntv.chord.fast_sweep`, the same
-    solutions to the Newton tolerance); False: block solves and a fresh Newton matrix
-    every step (the reference).
+    as the states' ``element_max``. Block-solve receptances and a fresh Newton matrix every
+    step: the reference of :func:`herringbone.analysis.ntv.chord.fast_sweep`.
     """
     freqs = np.asarray(mesh_frequency_hz, dtype=float)
-    if fast:
-        from herringbone.analysis.ntv.chord import fast_sweep
-
-        return fast_sweep(system, freqs, progress, linear_harmonics, nonlinear_harmonics, rows)
     receptance = Receptance(system, rows=rows)
     linear = HarmonicBalance(system, linear_harmonics)
     solvers = {}  # harmonic count -> HarmonicBalance, built on first separation
