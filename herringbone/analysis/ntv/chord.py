@@ -151,7 +151,8 @@ class Chord:
         x = x.reshape(shape)
         self._history = [*self._history[-1:], x]
         n = hill.forces(x)
-        return HbPoint(hb.basis.to_complex(x), False, True, max(its, 1), hb.basis.to_complex(n))
+        # Reported as one iteration (one linear solve), as the reference does.
+        return HbPoint(hb.basis.to_complex(x), False, True, 1, hb.basis.to_complex(n))
 
 
 class _Hill:
