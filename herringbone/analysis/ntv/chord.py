@@ -10,13 +10,15 @@ linear algebra is cheaper, so every point equals the reference to the Newton tol
   its value refactors at the current iterate and takes a full (line-searched) Newton step.
   Convergence is judged on the true residual, so a stale matrix costs iterations, never
   accuracy;
-* **points in contact** (no mesh separates, the linear time-varying / Hill problem): the
-  residual is affine, so the chord iteration from the previous point's solution is the
-  classical iterative refinement of one linear solve, converged to ``LINEAR_TOL``;
-* **receptances** ``R_l N`` by the pole-residue form
-  (:class:`~herringbone.analysis.ntv.poles.PoleReceptance`): (mesh x pole) products per
-  point, the dense ``R_l`` only when a matrix is factorised; element forces from the same
-  modal amplitudes.
+* **points in contact** (no mesh separates, the linear time-varying / Hill problem
+  ``J x = b``): GMRES right-preconditioned by the kept factors of an earlier point's ``J``,
+  from the secant extrapolation of the previous solutions, to ``LINEAR_TOL``; a point
+  that needs many iterations has its own ``J`` factorised for the next ones;
+* **receptances** by the pole-residue form
+  (:class:`~herringbone.analysis.ntv.poles.PoleReceptance`): the dense ``R_l`` of a point
+  from one (mesh x pole x mesh) product per order instead of block solves, element forces
+  from the same modal amplitudes (the separated points, few and with more orders, keep
+  the block solves of the reference).
 
 The unknowns stay the mesh-space harmonics (``16 (2H + 1)`` for 16 meshes): the structure
 is condensed into ``R_l`` exactly, the Newton matrix never sees the DOF set.
@@ -62,9 +64,9 @@ class Chord:
 
     def _refactor(self, g, r, w) -> None:
         lu, piv, info = dgetrf(self.hb.jacobian(g, r, w), overwrite_a=True)
-        if info < 0:
-            raise ValueError(f"dgetrf: illegal argument {-info}")
-        self.factor = (lu, piv)  # a singular matrix (info > 0) gives inf/nan steps: refused
+        if info != 0:  # as np.linalg.solve in the reference
+            raise np.linalg.LinAlgError(f"Newton matrix: LAPACK dgetrf info {info}")
+        self.factor = (lu, piv)
         self.factorizations += 1
 
     def _solve(self, rhs: np.ndarray) -> np.ndarray:
