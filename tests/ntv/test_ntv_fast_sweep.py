@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herringbone.analysis.ntv import ntv_response, ntv_system
+from herringbone.analysis.ntv import chord, ntv_response, ntv_system
 from herringbone.analysis.ntv.chord import _gmres, fast_sweep
 from herringbone.analysis.ntv.harmonic_balance import Receptance, hb_sweep
 from herringbone.analysis.ntv.poles import PoleReceptance
@@ -38,8 +38,15 @@ def _compare(system, freqs, rows=None):
     return ref
 
 
+@pytest.fixture(params=["poles", "blocks"])
+def receptances(request, monkeypatch):
+    """Both receptance paths of the fast sweep: pole residues (long sweeps) and block solves."""
+    monkeypatch.setattr(chord, "POLE_MIN_POINTS", 1 if request.param == "poles" else 10**9)
+    return request.param
+
+
 @pytest.mark.parametrize("mesh_model", ["I", pytest.param("II", marks=pytest.mark.slow)])
-def test_fast_sweep_equals_reference_sondkar(sondkar_model, mesh_model):
+def test_fast_sweep_equals_reference_sondkar(sondkar_model, mesh_model, receptances):
     system = ntv_system(sondkar_model, mesh_model)
     rows = sondkar_model.element_operator(sondkar_model.element_springs())
     # Below, through and above the separated band of model II (8.2-8.8 kHz).
@@ -50,7 +57,7 @@ def test_fast_sweep_equals_reference_sondkar(sondkar_model, mesh_model):
     assert separated == (0 if mesh_model == "I" else 7)
 
 
-def test_fast_sweep_equals_reference_spur(spur_model):
+def test_fast_sweep_equals_reference_spur(spur_model, receptances):
     full = ntv_system(spur_model, "II", torque=2000.0)
     _compare(full, np.linspace(1500.0, 5000.0, 8))
     light = ntv_system(spur_model, "II", torque=300.0)  # forced to separate near 3.4 kHz

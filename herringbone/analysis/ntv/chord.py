@@ -45,6 +45,7 @@ STALL = 10  # Newton matrices after which a stage that has not cut its residual 
 LINEAR_TOL = 1e-12  # |residual| / |x| of the linear time-varying solve (round-off: ~1e-15)
 GMRES_MAX = 25  # iterations before the point is solved with its own factorisation
 GMRES_REFACTOR = 10  # more iterations than this: factorise this point's matrix for the next
+POLE_MIN_POINTS = 48  # sweeps this long or longer use the pole-residue receptances
 
 
 class Chord:
@@ -245,16 +246,23 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
     freqs = np.asarray(mesh_frequency_hz, dtype=float)
     poles = PoleReceptance(system, rows=rows)
     blocks = poles.blocks  # separated points: the block solves (few points, more orders)
+    # The eigen solves of the poles cost about POLE_MIN_POINTS block evaluations.
+    use_poles = freqs.size >= POLE_MIN_POINTS
     linear = chord_solver(system, linear_harmonics)
     solvers = {}  # harmonic count -> HarmonicBalance, built on first separation
     states, flags, ok, iters, coeffs = [], [], [], [], []
     previous = None  # last separated solution (continuation)
     for n, f in enumerate(freqs):
         w = 2 * np.pi * f
-        op = poles.at(f, linear_harmonics)
-        point = full_contact = linear.solve_linear(op, w)
-        elements = op.element_harmonics(point.forces) if poles.has_rows else None
-        state = point.state(system, f, element_harmonics=elements)
+        if use_poles:
+            op = poles.at(f, linear_harmonics)
+            point = full_contact = linear.solve_linear(op, w)
+            elements = op.element_harmonics(point.forces) if poles.has_rows else None
+            state = point.state(system, f, element_harmonics=elements)
+        else:
+            r, t = blocks.evaluate(f, linear_harmonics)
+            point = full_contact = linear.solve_linear(r, w)
+            state = point.state(system, f, t)
         if state.separated.any():
             # Retry with twice the harmonics before giving up (to the BDF fallback).
             for count in (nonlinear_harmonics, 2 * nonlinear_harmonics):
