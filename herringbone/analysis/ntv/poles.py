@@ -13,11 +13,12 @@ so with ``Y = V Phi S_top`` (mesh, pole) and ``Z = S^-1 [0; Q^-1] (V Phi)^T`` (p
 
     ``R_l(w) = Y diag(1 / (w - lambda)) Z``
 
-for every frequency (Tisseur and Meerbergen, *SIAM Review* 43, 2001, sec. 3.4). The sweep
-then needs ``R_l N`` products only, ``Y (d * (Z N))``: (mesh x pole) work instead of block
-solves, and the dense ``R_l`` only where a Newton matrix is factorised. Equal to the block
-solves to round-off times the eigenvector conditioning (tested against
-``Receptance(basis="dof")``).
+for every frequency (Tisseur and Meerbergen, *SIAM Review* 43, 2001, sec. 3.4): one
+(mesh x pole x mesh) product per order and point instead of the block solves, and the
+element-force harmonics ``rows Phi S_top (d * (Z N))`` from the same modal amplitudes.
+Equal to the block solves to round-off times the eigenvector conditioning (tested against
+``Receptance(basis="dof")``). The eigen solves (orders x blocks of ``2 m`` companions) cost
+about as much as that many points of block solves, so only long sweeps use this.
 """
 
 from __future__ import annotations
@@ -93,7 +94,7 @@ class MeshReceptance:
 
     Stands in for the (order, mesh, mesh) array of :meth:`Receptance.evaluate` in
     :class:`~herringbone.analysis.ntv.harmonic_balance.HarmonicBalance`: ``apply`` gives
-    ``R_l N_l``, ``dense`` the array itself (built on first use).
+    ``R_l N_l``, ``dense`` the array itself (built once, on first use).
     """
 
     def __init__(self, poles: PoleReceptance, w: float, n_harmonics: int):
