@@ -31,6 +31,8 @@ from scipy.linalg.lapack import dgetrf, dgetrs
 
 from herringbone.analysis.ntv.harmonic_balance import (
     LINEAR_HARMONICS,
+    NEWTON_MAX_ITER,
+    NEWTON_TOL,
     NONLINEAR_HARMONICS,
     HarmonicBalance,
     HbPoint,
@@ -83,8 +85,6 @@ class Chord:
         semi-smooth Newton cycles between contact patterns there; the reference runs on to
         ``max_iter`` and fails the same way on the tested sweeps).
         """
-        from herringbone.analysis.ntv.harmonic_balance import NEWTON_MAX_ITER, NEWTON_TOL
-
         hb = self.hb
         tol = NEWTON_TOL if tol is None else tol
         max_iter = NEWTON_MAX_ITER if max_iter is None else max_iter
