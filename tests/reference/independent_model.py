@@ -18,17 +18,23 @@ Terms and where they come from:
   transverse line of action ``d`` (docs/model.md section 3; Sondkar Eqs. 2.4, 2.9, with the
   base helix angle); ``K_mesh = V^T diag(k) V``;
 - planet bearing between the carrier's pin point ``u_c + theta_c x C_i`` and the planet node:
-  radial, tangential, axial translation and the two tilts, no torsion (section 4; Eq. 2.11);
-- diagonal supports of the middle node of sun, ring and carrier (section 5);
+  radial, tangential, axial translation and the two tilts, no torsion (section 4; Sondkar
+  Eqs. 2.12-2.14);
+- diagonal supports of the middle node of sun, ring and carrier (section 5; Eq. 2.20);
 - connecting structure: Euler-Bernoulli beams with consistent mass (translation, rotary,
   axial, polar) and the Nelson-McVaugh gyroscopic matrix, integrated here from the Hermite
   shape functions by Gauss quadrature rather than typed from a table (section 6; Sondkar
-  Appendix A);
+  Eqs. 2.15-2.16, 3.9 and Appendix A);
 - rigid side bodies ``diag(m, m, m, I_d, I_d, J_p)`` whose mass and inertia are the member's
-  total minus the connecting structure, halved (section 6; Sondkar Sec. 2.2.4); gyroscopic
-  coupling ``I_d theta_x'' + J_p W theta_y' = M_x``, ``I_d theta_y'' - J_p W theta_x' = M_y``
-  (section 9; Sondkar Ch. 3, Eq. 3.3), speeds per unit sun speed for a held carrier
+  total minus the connecting structure, halved, a given diametral inertia being about the
+  member's centre (section 6; Sondkar Sec. 2.2.4); gyroscopic coupling
+  ``I_d theta_x'' + J_p W theta_y' = M_x``, ``I_d theta_y'' - J_p W theta_x' = M_y``
+  (section 9; Sondkar Eqs. 3.1-3.8), speeds per unit sun speed for a held carrier
   (``W_p = -Z_s / Z_p``, ``W_r = -Z_s / Z_r``).
+
+Not covered: a turning carrier (section 12), the elastic ring (section 13), and the package's
+defaults for a missing ``connecting`` section or carrier diameter (the reference needs them
+given; every bundled example gives them).
 """
 
 from __future__ import annotations
