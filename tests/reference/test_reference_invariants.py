@@ -92,3 +92,38 @@ def test_family_counts_and_planet_modes():
     assert len(clamped) == 18
     nearest = np.abs(w2[:, None] - clamped[None, :]).min(axis=0) / clamped
     assert nearest.max() < 1e-9
+
+
+def test_free_set_stores_no_energy_in_rigid_motions():
+    """Supports removed but the carrier's torsional one (a held carrier must be held): beams,
+    bearings and meshes together resist none of the three rigid translations and two tilts
+    of the whole set nor the gear-train motion (pitch lever arms). K has two zero eigenvalues
+    more: with no tilting support, sun, ring and carrier can tilt against each other while
+    the planets spin so that no mesh deflects (the helix couples tilt to planet spin; 10
+    tilt and spin coordinates against 8 mesh rows per side), in the reference and in the
+    package alike. (A single-sided set, 4 mesh rows per central member, has many more.)"""
+    free = {"radial": 0.0, "axial": 0.0, "tilting": 0.0, "torsional": 0.0}
+    data = hb.load_gear_set("example:sondkar2012").model_dump()
+    for member in ("sun", "ring", "carrier"):
+        data[member]["support"] = dict(free)
+    data["carrier"]["support"]["torsional"] = 1e9
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        gear_set = hb.load_gear_set(data)
+        model = hb.build_model(gear_set)
+    ref = build_reference(gear_set)
+    geo = compute_geometry(gear_set)
+    motions = [_rigid_motion(ref, np.zeros(3), u) for u in 1e-3 * np.eye(3)]
+    motions += [_rigid_motion(ref, t) for t in 1e-3 * np.eye(3)[:2]]
+    train = np.zeros(ref.M.shape[0])
+    for (mem, _), start in ref.node.items():
+        ratio = {"sun": 1.0, "carrier": 0.0, "ring": -geo.rb_sun / geo.rb_ring}.get(
+            mem, -geo.rb_sun / geo.rb_planet
+        )
+        train[start + ROT[2]] = 1e-3 * ratio
+    scale = np.abs(ref.K).max() * 1e-3
+    for q in [*motions, train]:
+        assert np.abs(ref.K @ q).max() < 1e-10 * scale
+    for M, K in ((ref.M, ref.K), (model.M, model.K)):
+        w2, _ = eigenvalues(M, K)
+        assert np.sum(np.abs(w2) < 1e-9 * w2.max()) == 8
