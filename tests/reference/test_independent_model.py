@@ -195,8 +195,13 @@ def test_mesh_strain_energy_per_eigenspace(case):
     assert s_ref.shape == s_pkg.shape
     np.testing.assert_allclose(s_ref, s_pkg, atol=1e-8)
     assert s_ref.sum(axis=1).max() > 0.3  # some modes are mesh-dominated: the check has teeth
-    # the package's reported modal energy (category "mesh"), averaged per eigenspace
-    energy = hb.modal_analysis(model).dataset["energy"].sel(category="mesh").values
+    # the package's reported modal analysis: frequencies, and the energy in category "mesh"
+    # averaged per eigenspace
+    dataset = hb.modal_analysis(model).dataset
+    w2_ref, _ = eigenvalues(ref.M, ref.K)
+    omega = dataset["omega"].values
+    np.testing.assert_allclose(omega[n_rigid:] ** 2, w2_ref[n_rigid:], rtol=RTOL)
+    energy = dataset["energy"].sel(category="mesh").values
     groups = _clusters(np.sort(w2), n_rigid)
     reported = np.array([energy[g].mean() for g in groups])
     np.testing.assert_allclose(reported, s_ref.sum(axis=1), atol=1e-7)
