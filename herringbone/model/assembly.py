@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+import scipy.linalg
 
 from herringbone.config.arrangement import arrangement_notes
 from herringbone.config.schema import GearSet
@@ -123,17 +124,25 @@ class Model:
     @cached_property
     def _frame_terms(self) -> tuple[np.ndarray, np.ndarray]:
         r_c = self.kinematics.carrier
-        if r_c == 0.0:  # carrier held: no frame terms (an elastic ring's modal coordinates
-            zero = np.zeros((self.dofs.size, self.dofs.size))  # have no frame generator)
+        n = self.dofs.size
+        if r_c == 0.0:  # carrier held: no frame terms
+            zero = np.zeros((n, n))
             return zero, zero.copy()
-        J = frame_generator(self.dofs.size)  # noqa: N806
+        J = scipy.linalg.block_diag(frame_generator(self.dofs.n_node_dofs),  # noqa: N806
+                                    np.zeros((n - self.dofs.n_node_dofs,) * 2))
+        ring = self.dofs.member("ring") if self.ring is not None else None
+        if ring is not None:  # the elastic rim: its own generator (herringbone.model.rim_motion)
+            J[ring, :], J[:, ring] = 0.0, 0.0
         coriolis, k2 = carrier_frame_terms(self.M, self.G_spin, J, r_c)
-        if r_c != 0.0:
-            nodes = [self.dofs.node("carrier", side) for side in self.gear_set.sides]
-            k2 = k2 + r_c**2 * preload_stiffness(
-                self.dofs.size, nodes, self.geometry.planet_angles,
-                self.geometry.centre_distance, self.planet_mass,
-            )
+        if ring is not None:
+            c_ring, k_ring = self.ring.carrier_frame_terms(r_c, self.kinematics.speed("ring"))
+            coriolis[np.ix_(ring, ring)] = c_ring
+            k2[np.ix_(ring, ring)] = k_ring
+        carrier_nodes = [self.dofs.node("carrier", side) for side in self.gear_set.sides]
+        k2 = k2 + r_c**2 * preload_stiffness(
+            n, carrier_nodes, self.geometry.planet_angles,
+            self.geometry.centre_distance, self.planet_mass,
+        )
         return coriolis, k2
 
     @cached_property
@@ -183,8 +192,8 @@ class Model:
     def member_motion(self, member: str, translation, rotation) -> np.ndarray:
         """DOF vector moving ``member`` rigidly, shape (dof,): every node of it translates by
         ``translation`` (3,) and turns by ``rotation`` (3,) about the member's own centre
-        (planets: their pins; others: the set's axis). An elastic ring moves all its rim
-        nodes (exact in its reduced coordinates)."""
+        (planets: their pins; others: the set's axis). An elastic ring moves its interface
+        nodes (``ElasticRing.rigid_motions``)."""
         u0, theta = np.asarray(translation, float), np.asarray(rotation, float)
         out = np.zeros(self.dofs.size)
         if member == "ring" and self.ring is not None:
@@ -426,8 +435,8 @@ def build_model(gear_set: GearSet, geometry: Geometry | None = None) -> Model:
     elements += _bearing_springs(gear_set, geometry, dofs)
     if ring is not None:
         elements += ring.elements(dofs.member("ring"))
-    if kinematics(gear_set).carrier != 0.0:
-        check_axisymmetric(elements)
+    if kinematics(gear_set).carrier != 0.0:  # an elastic ring has its own exact frame terms
+        check_axisymmetric([e for e in elements if ring is None or e.member != "ring"])
     return Model(
         gear_set=gear_set,
         geometry=geometry,
