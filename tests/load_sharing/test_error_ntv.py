@@ -119,3 +119,21 @@ def test_error_response_cli_ntv(tmp_path, capsys):
     assert np.shape(data["spectrum_n"])[1] == len(data["line_order"])
     assert main(["error-response", str(config), "--mesh-model", "ntv", "--harmonics", "0"]) == 2
     assert "--harmonics" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_a_separated_point_that_does_not_converge_is_flagged(tmp_path, capsys):
+    """Where teeth separate the solve as built stalls (docs/load_sharing.md): the point must
+    come back flagged with its residual above the tolerance, and the CLI must say so."""
+    config = tmp_path / "open.toml"
+    config.write_text('extends = "example:sondkar2012"\n[[errors.planets]]\nplanet = 1\n'
+                      'runout = "110 um"\n')
+    assert main(["error-response", str(config), "--mesh-freq", "1000", "--torque", "667",
+                 "--mesh-model", "ntv", "--format", "json"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert data["contact_loss"] == [True] and max(data["separation_fraction"][0]) > 0.01
+    if not data["converged"][0]:
+        assert "did not converge" in captured.err and captured.err.count("\n") == 1
+    else:  # should it converge one day, it is a solution to the tolerance
+        assert data["newton_iterations"][0] >= 1
