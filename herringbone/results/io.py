@@ -59,6 +59,28 @@ def _netcdf_attrs(attrs: dict) -> dict:
     return out
 
 
+def _refuse_nul(ds: xr.Dataset, flag: str) -> None:
+    """HDF5 strings cannot hold a NUL character: say which text has one, before writing."""
+    from herringbone.errors import ConfigError
+
+    def has_nul(value) -> bool:
+        if isinstance(value, str):
+            return "\x00" in value
+        if isinstance(value, np.ndarray) and value.dtype.kind in "USO":
+            return any(isinstance(v, str) and "\x00" in v for v in value.ravel())
+        return False
+
+    for key, value in ds.attrs.items():
+        if has_nul(value):
+            raise ConfigError(flag, f"attribute {key!r} contains a NUL character, which "
+                                    "netCDF text cannot hold")
+    for name, var in ds.variables.items():
+        bad = [k for k, v in var.attrs.items() if has_nul(v)]
+        if has_nul(var.values) or bad:
+            raise ConfigError(flag, f"variable {name!r} contains a NUL character, which "
+                                    "netCDF text cannot hold")
+
+
 def save_dataset(dataset: xr.Dataset, path: str | Path, flag: str = "--out") -> Path:
     """Write ``dataset`` to a standard netCDF-4 file (``.nc``), atomically.
 
@@ -74,6 +96,7 @@ def save_dataset(dataset: xr.Dataset, path: str | Path, flag: str = "--out") -> 
     from herringbone.files import atomic_output
 
     ds = split_complex(dataset)
+    _refuse_nul(ds, flag)
     ds.attrs = _netcdf_attrs(ds.attrs)
     for name in ds.variables:
         ds[name].attrs = _netcdf_attrs(ds[name].attrs)

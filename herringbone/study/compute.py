@@ -177,10 +177,15 @@ class CaseContext:
         self.curves.setdefault("mesh_side", (("mesh",), ds["side"].values.astype(str)))
 
 
+def printable(text: str) -> str:
+    """``text`` with NUL characters written as ``\\x00`` (netCDF text cannot hold them)."""
+    return text.replace("\x00", "\\x00")
+
+
 def _error_message(exc: BaseException) -> str:
     if isinstance(exc, HerringboneError):
-        return str(exc)
-    return f"{type(exc).__name__}: {exc}"
+        return printable(str(exc))
+    return printable(f"{type(exc).__name__}: {exc}")
 
 
 def compute_case(task: CaseTask) -> xr.Dataset:
@@ -209,7 +214,7 @@ def compute_case(task: CaseTask) -> xr.Dataset:
             values[spec.label] = float(METRICS[spec.kind].compute(ctx, spec))
     except Exception as exc:  # a failing case is recorded, never raised
         status, error = "failed", _error_message(exc)
-        trace = "".join(traceback.format_exception(exc)[-6:])
+        trace = printable("".join(traceback.format_exception(exc)[-6:]))
         values = {m.label: np.nan for m in task.metrics}
     data = {name: ((), value) for name, value in values.items()}
     if ctx is not None and status == "ok":

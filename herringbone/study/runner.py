@@ -23,7 +23,7 @@ import xarray as xr
 
 from herringbone.errors import ConfigError, HerringboneError
 from herringbone.study.cases import Case, expand_cases
-from herringbone.study.compute import CaseTask, compute_case
+from herringbone.study.compute import CaseTask, compute_case, printable
 from herringbone.study.schema import Study
 from herringbone.study.store import StudyStore, study_hash
 
@@ -156,7 +156,8 @@ def _infrastructure_failure(task: CaseTask, exc: BaseException) -> xr.Dataset:
     ds = xr.Dataset({m.label: ((), float("nan")) for m in task.metrics})
     ds.attrs.update(
         case=int(task.case.id), status="failed",
-        error=f"worker failed on this case: {type(exc).__name__}: {exc}", traceback="",
+        error=printable(f"worker failed on this case: {type(exc).__name__}: {exc}"),
+        traceback="",
         started=now, finished=now, elapsed_s=float("nan"), host="", pid=-1,
         run_id=task.run_id, study_hash=task.study_hash,
     )

@@ -8,8 +8,10 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from herringbone.errors import ConfigError
 from herringbone.results.io import save_dataset
 from herringbone.study.case_io import HDF5_MAGIC, NETCDF3_MAGIC, read_case_file, write_case_file
+from herringbone.study.compute import printable
 
 
 def _case(**extra) -> xr.Dataset:
@@ -78,7 +80,7 @@ _floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 
 @settings(max_examples=10, deadline=None)
 @given(values=st.lists(_floats, min_size=1, max_size=6),
-       text=st.text(min_size=0, max_size=12),
+       text=st.text(st.characters(blacklist_characters="\x00"), min_size=0, max_size=12),
        scalar=_floats)
 def test_generated_cases_round_trip_exactly(tmp_path_factory, values, text, scalar):
     """Whatever format is chosen, the file reads back identical (never a changed value)."""
@@ -87,3 +89,23 @@ def test_generated_cases_round_trip_exactly(tmp_path_factory, values, text, scal
     path = tmp_path_factory.mktemp("gen") / "case.nc"
     write_case_file(ds, path)
     xr.testing.assert_identical(read_case_file(path), ds)
+
+
+@pytest.mark.parametrize("where", ["attr", "variable"])
+def test_text_with_a_nul_character_is_refused_in_one_line(tmp_path, where):
+    """HDF5 strings cannot hold NUL: the writer names the text instead of failing in h5py.
+
+    The boolean variable sends the case to the netCDF-4 writer (netCDF-3 holds an inner NUL).
+    """
+    ds = _case(flag=("mesh", np.array([True, False])))
+    if where == "attr":
+        ds.attrs["error"] = "bad\x00value"
+    else:
+        ds["modes_family"] = ("mode", ["a\x00"] * ds.sizes["mode"])
+    with pytest.raises(ConfigError, match="NUL character"):
+        write_case_file(ds, tmp_path / "case.nc")
+    assert not (tmp_path / "case.nc").exists()
+
+
+def test_case_error_messages_keep_nul_characters_printable():
+    assert printable("a\x00b") == "a\\x00b"
