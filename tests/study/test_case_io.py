@@ -101,7 +101,7 @@ def test_text_with_a_nul_character_is_refused_in_one_line(tmp_path, where):
     if where == "attr":
         ds.attrs["error"] = "bad\x00value"
     else:
-        ds["modes_family"] = ("mode", ["a\x00"] * ds.sizes["mode"])
+        ds["modes_family"] = ("mode", ["a\x00b"] * ds.sizes["mode"])  # numpy drops a trailing NUL
     with pytest.raises(ConfigError, match="NUL character"):
         write_case_file(ds, tmp_path / "case.nc")
     assert not (tmp_path / "case.nc").exists()
