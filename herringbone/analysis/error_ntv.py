@@ -7,7 +7,10 @@ solves it over a mesh-frequency sweep (each point continued from the previous on
 the result out like the superposition models (:mod:`herringbone.results.error_response`):
 force and sensor lines at the harmonics ``n / L`` of the period (the significant ones),
 planet-load maxima from the solved time grid, ``contact_loss`` and ``separation_fraction``
-from the solved contact state.
+from the solved contact state. Where the harmonic balance does not converge (tooth separation),
+the point is integrated in time to its periodic state and the harmonic balance restarted from
+there; ``method`` says which solution is reported and ``periodicity`` what the integration
+reached (:mod:`herringbone.analysis.error_time`).
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from herringbone.analysis.error_periodic import (
     PeriodicSolver,
     check_size,
 )
+from herringbone.analysis.error_time import NewmarkSolver
 from herringbone.results.error_response import ErrorResponseResult, error_response_dataset
 
 LINE_FLOOR = 1e-6  # lines below this fraction of the largest dynamic line are not reported
@@ -65,23 +69,44 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
                 progress: Callable[[int, int], None] | None = None):
     """Periodic states (one per mesh frequency) and the sensor harmonics (freq, n, 2)."""
     n = np.arange(1, problem.size + 1)
-    states, sensors, guess = [], [], None
+    states, sensors, guess, methods, periodicities = [], [], None, [], []
     with threadpool_limits(limits=1, user_api="blas"):  # many small products: one thread
         for i, freq in enumerate(f):
             w = 2 * np.pi * freq * n / problem.period
             r, t = receptance.batch(w, springs)
             r = np.concatenate([problem.compliance[None].astype(complex), r])
-            state = PeriodicSolver(problem, r).solve(guess)
+            solver = PeriodicSolver(problem, r)
+            state = solver.solve(guess)
+            state, how, periodicity = _fallback(problem, solver, state, receptance, freq)
             guess = state.deflection if state.converged else None
             states.append(state)
+            methods.append(how)
+            periodicities.append(periodicity)
             sensors.append(np.einsum("hrm,hm->hr", t, state.drive[1:]))
             if progress is not None:
                 progress(i + 1, len(f))
-    return states, np.array(sensors)
+    return states, np.array(sensors), methods, np.array(periodicities)
+
+
+def _fallback(problem, solver, state, receptance, freq):
+    """Where the harmonic balance did not converge: time integration to the periodic state
+    (:mod:`herringbone.analysis.error_time`) from it, then harmonic balance again from the
+    integrated state. Returns the state, its method and the measured periodicity (NaN where
+    no time integration ran)."""
+    if state.converged:
+        return state, "harmonic balance", math.nan
+    integrator = NewmarkSolver(problem, receptance, freq)
+    if not integrator.feasible:  # the period is too long to integrate three times
+        return state, "harmonic balance", math.nan
+    timed = integrator.integrate(state.drive)
+    refined = solver.solve(timed.state.deflection)
+    if refined.converged:
+        return refined, "harmonic balance from time integration", timed.periodicity
+    return timed.state, "time integration", timed.periodicity
 
 
 def ntv_result(f, states, sensors, problem: PeriodicProblem, static, planet_rows, labels,
-               attrs: dict) -> ErrorResponseResult:
+               attrs: dict, methods=None, periodicity=None) -> ErrorResponseResult:
     """The dataset of a solved sweep (the significant lines of the period)."""
     force = np.array([s.force[1:] for s in states])  # (freq, n, mesh)
     amp = np.abs(force).max(axis=(0, 2))
@@ -100,6 +125,9 @@ def ntv_result(f, states, sensors, problem: PeriodicProblem, static, planet_rows
         "newton_iterations": (("mesh_frequency",), np.array([s.iterations for s in states])),
         "converged": (("mesh_frequency",), np.array([s.converged for s in states])),
         "residual": (("mesh_frequency",), np.array([s.residual for s in states])),
+        "method": (("mesh_frequency",), np.array(methods or ["harmonic balance"] * len(f))),
+        "periodicity": (("mesh_frequency",), np.full(len(f), np.nan) if periodicity is None
+                        else np.asarray(periodicity, dtype=float)),
     }
     return ErrorResponseResult(error_response_dataset(
         f, orders, force[:, keep], sensors[:, keep], static, planet_rows, labels,

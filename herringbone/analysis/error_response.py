@@ -322,7 +322,8 @@ def _ntv(model, system, dyn, h, kappa, f, torque, harmonics, static, progress, g
     mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
     problem = periodic_problem(model, system, h, mu, kappa, torque, count)
     with np.errstate(all="ignore"):
-        states, sensors = solve_sweep(problem, dyn.receptance, dyn.springs, f, progress)
+        states, sensors, methods, periodicity = solve_sweep(problem, dyn.receptance,
+                                                            dyn.springs, f, progress)
     if not all(np.isfinite(s.deflection).all() for s in states):
         raise ConfigError("mesh_frequency_hz", "the periodic solve did not stay finite: "
                           "mesh frequency or errors out of range")
@@ -331,4 +332,5 @@ def _ntv(model, system, dyn, h, kappa, f, torque, harmonics, static, progress, g
                       {"mesh_model": "ntv", "sidebands": 0, "torque_nm": float(torque),
                        "common_period_mesh_cycles": int(problem.period),
                        "window_mesh_cycles": int(problem.period), "sensor_member": dyn.fixed,
-                       "gear_set": gs.name, "sources": ", ".join(sorted(set(h.source)))})
+                       "gear_set": gs.name, "sources": ", ".join(sorted(set(h.source)))},
+                      methods, periodicity)

@@ -108,7 +108,11 @@ class ErrorResponseResult(DatasetResult):
             **({"separation_fraction": ds["separation_fraction"].values.tolist(),
                 "mean_mesh_force_n": ds["mean_mesh_force"].values.tolist(),
                 "newton_iterations": ds["newton_iterations"].values.tolist(),
-                "converged": ds["converged"].values.astype(bool).tolist()}
+                "converged": ds["converged"].values.astype(bool).tolist(),
+                "method": [str(m) for m in ds["method"].values] if "method" in ds else [],
+                "periodicity": [float(v) if np.isfinite(v) else None
+                                for v in ds["periodicity"].values] if "periodicity" in ds
+                else []}
                if "separation_fraction" in ds else {}),
             **{key: (value.item() if hasattr(value, "item") else value)
                for key, value in ds.attrs.items()},

@@ -1,0 +1,200 @@
+"""Time integration to the error-induced periodic steady state (the separated case of
+``error-response --mesh-model ntv``): the independent check of, and fallback for, the
+harmonic balance of :mod:`herringbone.analysis.error_periodic`.
+
+Same problem, same structure, same damping: the LTI structure with the mean mesh springs
+``kbar`` in its elastic modal basis (the basis of :class:`MeshReceptance`: the rigid rotation
+left out, modal damping matrix ``c`` of the LTI model), driven in mesh space by
+``n(t) = kbar u - k(t) max(u - e(t), 0)``:
+
+    ``eta'' + c eta' + Omega^2 eta = Phi_V^T n``,   ``u = u_s + Phi_V eta``
+
+``Phi_V = V phi`` (mesh, mode). Modes above ``CUTOFF`` times the top harmonic of the harmonic
+balance (``H`` mesh harmonics) are kept quasi-static: their share of the deflated compliance,
+``R_0 - Phi_l Omega_l^-2 Phi_l^T``, is added to the step's mesh compliance (the stiff modes
+cannot be resolved by the step and the trapezoidal rule would keep them ringing).
+
+Implicit Newmark, average acceleration (trapezoidal, energy conserving, second order), with
+``S = Omega^2 + (2/dt) c + (4/dt^2) I``. Per step the modal update is
+``eta = eta_pred + S^-1 Phi^T n``, so the mesh deflection obeys the small mesh-space system
+
+    ``u = a + G n(u)``,   ``G = Phi_l S^-1 Phi_l^T + R_hi``,  ``a = u_s + Phi_l eta_pred``
+
+solved exactly by an active-set iteration: for the contact flags ``h`` of the guess,
+``(I - G diag(kbar - k h)) u = a - G (k h e)``; the flags are recomputed from ``u`` until they
+repeat (a 16 x 16 solve per try: ``k(t)`` changes every step, so there is no factorisation to
+reuse; the solve costs less than looking one up).
+
+The step is the harmonic balance's time grid refined ``REFINE`` times (the grid points
+coincide, so the two solutions compare sample by sample). Started from a harmonic-balance
+state (converged or not: it is close) mapped to the modal state at ``t = 0``, it integrates
+whole periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after each
+period the largest change of ``u`` from the previous period ``d_n`` and its contraction
+``rho = d_n / d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it must be below
+``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and ``MAX_STEPS``)
+cap it; the state is then flagged not converged.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from herringbone.analysis.error_periodic import PeriodicProblem, PeriodicState, analysis
+
+REFINE = 2  # at least this many time steps per harmonic-balance sample
+OMEGA_DT = 4.0  # largest omega dt (the stiffest elastic mode)
+PERIODIC_TOL = 1e-6  # remaining transient / dynamic deflection amplitude
+MIN_PERIODS = 2
+MAX_PERIODS = 60
+MAX_STEPS = 600_000  # steps over all periods of one point
+MAX_ACTIVE_SET = 30  # active-set tries per step
+
+
+@dataclass
+class TimeState:
+    """The periodic state found by time integration, with its measured periodicity."""
+
+    state: PeriodicState
+    periodicity: float  # bound on the remaining transient / dynamic amplitude
+    periods: int
+    converged: bool
+
+
+class NewmarkSolver:
+    """Newmark (average acceleration) with an exact active-set contact solve per step.
+
+    Parameters
+    ----------
+    problem : PeriodicProblem
+    receptance : MeshReceptance
+        The modal basis (``phi``, ``omega2``, ``c``, ``vphi``) of the harmonic balance.
+    mesh_frequency : float
+        Hz.
+    """
+
+    def __init__(self, problem: PeriodicProblem, receptance, mesh_frequency: float):
+        self.p = problem
+        period_s = problem.period / mesh_frequency
+        # steps per period: a multiple of the harmonic-balance grid, fine enough that the
+        # stiffest mode is resolved to OMEGA_DT (the trapezoidal rule is only neutrally stable
+        # for the stiff modes, and the contact switching pumps them if they are not resolved)
+        w_max = float(np.sqrt(receptance.omega2.max()))
+        refine = max(REFINE, math.ceil(w_max * period_s / OMEGA_DT / problem.n_time))
+        self.n_time = problem.n_time * refine
+        self.refine = refine
+        self.dt = period_s / self.n_time
+        self.feasible = 3 * self.n_time <= MAX_STEPS
+        self.w_period = 2 * np.pi / period_s
+        self.vl = receptance.vphi  # (mesh, mode)
+        self.om2 = receptance.omega2
+        self.c = receptance.c
+        dt = self.dt
+        s = np.diag(self.om2 + 4 / dt**2) + (2 / dt) * self.c
+        self.s_inv = np.linalg.inv(s)
+        self.s_inv_b = self.s_inv @ self.vl.T  # (mode_l, mesh)
+        self.g = self.vl @ self.s_inv_b  # (mesh, mesh)
+        tau = 2 * np.pi * np.arange(self.n_time) / self.n_time
+        self.k, self.e = _samples(problem, tau)
+
+    def start(self, drive: np.ndarray):
+        """Modal state ``(eta, eta')`` at ``t = 0`` of a periodic drive ``N_n`` (harmonic, mesh)."""
+        b = drive @ self.vl  # (harmonic, mode_l): Phi^T N_n
+        eta = b[0].real / self.om2
+        vel = np.zeros_like(eta)
+        w = self.w_period * np.arange(1, drive.shape[0])
+        for lo in range(0, w.size, 256):
+            ww = w[lo:lo + 256]
+            a = (np.diag(self.om2)[None] - (ww**2)[:, None, None] * np.eye(self.om2.size)
+                 + 1j * ww[:, None, None] * self.c[None])
+            x = np.linalg.solve(a, b[1 + lo:1 + lo + 256][..., None])[..., 0]
+            eta += x.real.sum(axis=0)
+            vel += (1j * ww[:, None] * x).real.sum(axis=0)
+        return eta, vel
+
+    def integrate(self, drive: np.ndarray,
+                  progress: Callable[[int, float], None] | None = None) -> TimeState:
+        """Whole periods from the state of ``drive`` until periodic (or capped)."""
+        p, dt = self.p, self.dt
+        eta, vel = self.start(drive)
+        n_mesh = p.kbar.size
+        u = p.torque_deflection + self.vl @ eta
+        acc = -self.om2 * eta - self.c @ vel + self.vl.T @ self._n(u, 0)
+        eye = np.eye(n_mesh)
+        g, kbar = self.g, p.kbar
+        step, drive_z, predict = self._step_matrices()
+        z = np.concatenate([eta, vel, acc])
+        us = np.empty((self.n_time, n_mesh))
+        ns = np.empty((self.n_time, n_mesh))
+        fs = np.empty((self.n_time, n_mesh))
+        prev, d_prev = None, None
+        max_periods = min(MAX_PERIODS, max(MIN_PERIODS, MAX_STEPS // self.n_time))
+        h = u - self.e[0] > 0
+        bound, periods = np.inf, 0
+        for periods in range(1, max_periods + 1):
+            for j in range(self.n_time):
+                jj = (j + 1) % self.n_time
+                kt, et = self.k[jj], self.e[jj]
+                a = p.torque_deflection + predict @ z  # u of the Newmark history alone
+                for _ in range(MAX_ACTIVE_SET):
+                    kh = kt * h
+                    u = np.linalg.solve(eye - g * (kbar - kh), a - g @ (kh * et))
+                    h_new = u - et > 0
+                    if (h_new == h).all():
+                        break
+                    h = h_new
+                f = np.where(h, kt * (u - et), 0.0)
+                n = kbar * u - f
+                z = step @ z + drive_z @ n
+                us[jj], ns[jj], fs[jj] = u, n, f
+            # us holds t = dt..T (index 0 is t = T = 0 of the next period)
+            amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)
+            if prev is not None:
+                d = float(np.abs(us - prev).max())
+                if d_prev is not None and d_prev > 0:
+                    rho = min(d / d_prev, 0.999)
+                    bound = d / (1 - rho) / amp
+                elif d == 0:
+                    bound = 0.0
+                d_prev = d
+            if progress is not None:
+                progress(periods, bound)
+            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL:
+                break
+            prev = us.copy()
+        state = PeriodicState(
+            deflection=analysis(us, p.size), force=analysis(fs, p.size), drive=analysis(ns, p.size),
+            force_samples=fs[::self.refine].copy(), separation=1.0 - (fs > 0).mean(axis=0),
+            iterations=periods, converged=bool(bound <= PERIODIC_TOL), residual=float(bound))
+        return TimeState(state, float(bound), periods, state.converged)
+
+    def _step_matrices(self):
+        """One Newmark step as ``z' = A z + B n`` on ``z = [eta, eta', eta'']`` and the
+        predicted mesh deflection ``Phi eta_pred = P z`` (without the step's contact drive)."""
+        m, dt = self.om2.size, self.dt
+        eye, zero = np.eye(m), np.zeros((m, m))
+        a0, a1 = 4 / dt**2, 2 / dt
+        pqr = self.s_inv @ np.hstack([a0 * eye + a1 * self.c, (4 / dt) * eye + self.c, eye])
+        shift = np.hstack([eye, zero, zero])
+        step = np.vstack([pqr, a1 * (pqr - shift) - np.hstack([zero, eye, zero]),
+                          a0 * (pqr - shift) - np.hstack([zero, (4 / dt) * eye, eye])])
+        drive = np.vstack([self.s_inv_b, a1 * self.s_inv_b, a0 * self.s_inv_b])
+        return step, drive, self.vl @ pqr
+
+    def _n(self, u, j):
+        f = np.where(u > self.e[j], self.k[j] * (u - self.e[j]), 0.0)
+        return self.p.kbar * u - f
+
+
+def _samples(problem: PeriodicProblem, tau: np.ndarray):
+    """``k(t)`` and ``e(t)`` at the phases ``tau`` of the period, shape (time, mesh)."""
+    k = np.broadcast_to(problem.kbar, (tau.size, problem.kbar.size)).copy()
+    for order, kap in problem.stiffness.items():
+        k += (np.exp(1j * order * problem.period * tau)[:, None] * kap).real
+    e = np.broadcast_to(problem.mean_error, k.shape).copy()
+    for n, amp in problem.lines:
+        e += (np.exp(1j * n * tau)[:, None] * amp).real
+    return k, e
