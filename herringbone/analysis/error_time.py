@@ -118,7 +118,7 @@ class NewmarkSolver:
     def integrate(self, drive: np.ndarray,
                   progress: Callable[[int, float], None] | None = None) -> TimeState:
         """Whole periods from the state of ``drive`` until periodic (or capped)."""
-        p, dt = self.p, self.dt
+        p = self.p
         eta, vel = self.start(drive)
         n_mesh = p.kbar.size
         u = p.torque_deflection + self.vl @ eta

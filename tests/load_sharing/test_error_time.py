@@ -1,0 +1,52 @@
+"""Newmark time integration to the error-induced periodic state against the harmonic balance
+where every mesh stays in contact (planet runout alone, L = Z_p = 39)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from herringbone.analysis.error_ntv import periodic_problem
+from herringbone.analysis.error_periodic import PeriodicSolver
+from herringbone.analysis.error_response import _dynamic_system, _mesh_orders, _stiffness_kappa
+from herringbone.analysis.error_time import PERIODIC_TOL, NewmarkSolver
+from herringbone.analysis.load_sharing import static_contact_system
+from herringbone.model.errors import error_harmonics
+from tests.conftest import variant
+
+F_MESH, TORQUE = 1000.0, 667.0
+
+
+@pytest.fixture(scope="module")
+def in_contact():
+    gs = variant({"errors": {"planets": [{"planet": 1, "runout": "20 um"}]}})
+    system = static_contact_system(gs)
+    model = system.model
+    h = error_harmonics(model, gs.errors)
+    mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
+    problem = periodic_problem(model, system, h, mu, _stiffness_kappa(model, None, TORQUE),
+                               TORQUE, 4)
+    rec = _dynamic_system(gs).receptance
+    n = np.arange(1, problem.size + 1)
+    r, _ = rec.batch(2 * np.pi * F_MESH * n / problem.period, np.zeros((1, model.dofs.size)))
+    hb = PeriodicSolver(problem, np.concatenate([problem.compliance[None], r])).solve()
+    timed = NewmarkSolver(problem, rec, F_MESH).integrate(hb.drive)
+    return problem, hb, timed
+
+
+def test_the_integration_reaches_the_periodic_state(in_contact):
+    problem, hb, timed = in_contact
+    assert problem.period == 39 and hb.converged
+    assert timed.converged and timed.periodicity <= PERIODIC_TOL
+    assert (timed.state.force_samples >= 0).all() and (timed.state.separation == 0).all()
+
+
+def test_mean_and_mesh_harmonic_agree_with_the_harmonic_balance(in_contact):
+    """The mean contact forces (the torque balance) and the mesh-harmonic line: Newmark's
+    phase error at the top harmonic (4 kHz) is (w dt)^2 / 12 ~ 2e-4 at dt ~ 2 us."""
+    problem, hb, timed = in_contact
+    mean_hb, mean_ti = hb.force[0].real, timed.state.force[0].real
+    np.testing.assert_allclose(mean_ti, mean_hb, rtol=0, atol=1e-5 * np.abs(mean_hb).max())
+    line = problem.period  # harmonic n = L: the mesh frequency
+    np.testing.assert_allclose(timed.state.force[line], hb.force[line], rtol=0,
+                               atol=1e-3 * np.abs(hb.force[line]).max())
