@@ -42,6 +42,7 @@ from herringbone.model.rim_motion import (
     averaged_supports,
     rim_generator,
     rim_spin,
+    support_matrix,
     support_ripple,
 )
 from herringbone.model.ring_fe import (
@@ -397,8 +398,7 @@ def build_elastic_ring(
         limit = el.mode_limit
     k_free = sum(p[2] for p in parts.values())
     if turning:  # the averaged supports act on interior nodes: reduce with them
-        k_free = k_free + scipy.sparse.csr_matrix(
-            sum(b.T @ (k[:, None] * b) for _, _, b, k in supports))
+        k_free = k_free + scipy.sparse.csr_matrix(support_matrix(supports, 6 * len(nodes)))
     m_full = sum(p[3] for p in parts.values())
     boundary = (6 * interface[:, None] + np.arange(6)).ravel()
     if el.reduction == "none":

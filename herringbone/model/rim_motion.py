@@ -171,13 +171,21 @@ def averaged_supports(supports: tuple, nodes: tuple[RimNode, ...], n_elements: i
     return tuple(out)
 
 
+def support_matrix(supports: tuple, n_dofs: int) -> np.ndarray:
+    """Stiffness ``sum B^T diag(k) B`` of supports ``(label, group, B, k)``, dense, shape
+    (n_dofs, n_dofs); zero when there are none (every support stiffness given as 0)."""
+    out = np.zeros((n_dofs, n_dofs))
+    for _, _, b, k in supports:
+        out += b.T @ (k[:, None] * b)
+    return out
+
+
 def support_ripple(supports: tuple, nodes: tuple[RimNode, ...], n_elements: int) -> float:
     """Size of the support-pass ripple a turning carrier's frame sees:
     ``||K_s - K_avg||_F / ||K_avg||_F`` over the full rim DOFs (0 for an axisymmetric
-    foundation)."""
-    def stiffness(springs):
-        return sum(b.T @ (k[:, None] * b) for _, _, b, k in springs)
-
-    k_s = stiffness(supports)
-    k_avg = stiffness(averaged_supports(supports, nodes, n_elements))
-    return float(np.linalg.norm(k_s - k_avg) / np.linalg.norm(k_avg))
+    foundation, and for a rim without supports)."""
+    n = 6 * len(nodes)
+    k_s = support_matrix(supports, n)
+    k_avg = support_matrix(averaged_supports(supports, nodes, n_elements), n)
+    scale = np.linalg.norm(k_avg)
+    return float(np.linalg.norm(k_s - k_avg) / scale) if scale > 0 else 0.0

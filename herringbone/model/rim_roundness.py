@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from herringbone.model.rim_motion import averaged_supports
+from herringbone.model.rim_motion import averaged_supports, support_matrix
 
 
 def rim_deviation(ring, order: int, amplitude: float, phase: float) -> np.ndarray:
@@ -52,7 +52,7 @@ def installed_roundness(ring, order: int, amplitude: float, phase: float) -> np.
     d = rim_deviation(ring, order, amplitude, phase)
     k_free = sum(part[2] for part in ring.parts.values()).toarray()
     springs = averaged_supports(ring.ground_supports, ring.nodes, ring.n_elements)
-    k_s = sum(b.T @ (k[:, None] * b) for _, _, b, k in springs)
+    k_s = support_matrix(springs, k_free.shape[0])
     shape = d - _pseudo_solve(k_free + k_s, k_s @ d)
     out = np.zeros(ring.T.shape[1], dtype=complex)
     for j, k in enumerate(ring.interface):

@@ -1,0 +1,54 @@
+"""Elastic-ring inputs found by review: rims without supports, roundness orders the rim cannot
+resolve, convergence limits the reduction cannot meet, and how an elastic ring is held."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from herringbone.config import load_gear_set
+from herringbone.model.assembly import build_model
+from herringbone.model.rim_roundness import installed_roundness, rim_deviation
+
+NO_SUPPORTS = {name: 0.0 for name in ("radial", "tangential", "axial", "tilting", "torsional")}
+
+
+def _merge(base: dict, changes: dict) -> dict:
+    out = dict(base)
+    for key, value in changes.items():
+        out[key] = _merge(out.get(key) or {}, value) if isinstance(value, dict) else value
+    return out
+
+
+def _load(base: str, changes: dict):
+    """``base`` (example:NAME) with nested ``changes`` (unit strings or SI), validated and
+    arrangement-checked as a TOML file would be."""
+    return load_gear_set(_merge(load_gear_set(base).model_dump(), changes))
+
+
+def _gear_set(base="example:sondkar2012", elements=24, supports=None, **top):
+    return _load(base, {"ring": {"model": "elastic", "elastic": {
+        "elements": elements, "supports": supports or {}}}} | top)
+
+
+def test_star_rim_without_supports_keeps_its_free_roundness():
+    """Every support stiffness 0 (the star ring is the output, held by the meshes alone): the
+    rim is installed as made, d~ = d, and the support ripple is 0 (was a traceback)."""
+    ring = build_model(_gear_set(supports=NO_SUPPORTS)).ring
+    assert ring.support_ripple() == 0.0
+    d = rim_deviation(ring, 3, 1e-5, 0.2)
+    z = installed_roundness(ring, 3, 1e-5, 0.2)
+    for j, k in enumerate(ring.interface):
+        assert np.allclose(z[6 * j : 6 * j + 6], d[6 * k : 6 * k + 6], rtol=0, atol=1e-12)
+
+
+def test_turning_rim_without_supports_builds():
+    """Sun held, carrier in, ring out with no rim supports: a turning carrier averages an
+    empty support set (was a sparse-shape traceback); M, K, G stay finite and symmetric."""
+    gs = _gear_set(base="example:sondkar2012_planetary", supports=NO_SUPPORTS,
+                   operating={"fixed_member": "sun", "input_member": "carrier"},
+                   sun={"support": {"torsional": "1e9 N*m/rad"}})
+    model = build_model(gs)
+    assert model.ring.support_ripple() == 0.0
+    k, g = model.K_speed(500.0), model.G(500.0)
+    assert np.all(np.isfinite(k)) and np.allclose(k, k.T, atol=1e-9 * np.abs(k).max())
+    assert np.allclose(g, -g.T, atol=1e-9 * np.abs(g).max())
