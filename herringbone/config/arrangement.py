@@ -28,21 +28,41 @@ def arrangement(gear_set: GearSet) -> str:
     return ARRANGEMENTS[gear_set.operating.fixed_member]
 
 
+def torsional_hold(gear_set: GearSet, member: str) -> tuple[bool, str]:
+    """Whether ``member``'s support holds it torsionally, and the field that says so.
+
+    An elastic ring is held by its rim supports (``ring.elastic.supports``): their tangential
+    stiffness (derived from ``ring.support.torsional`` when left out) and local torsional
+    springs; ``ring.support`` itself is then used only for those defaults.
+    """
+    if member == "ring" and gear_set.ring.model == "elastic":
+        s = gear_set.ring.elastic.supports
+        tangential = s.tangential if s.tangential is not None else gear_set.ring.support.torsional
+        field = ("ring.elastic.supports.tangential" if s.tangential is not None
+                 else "ring.support.torsional")
+        return tangential > 0 or s.torsional > 0, field
+    return getattr(gear_set, member).support.torsional > 0, f"{member}.support.torsional"
+
+
 def check_arrangement(gear_set: GearSet) -> None:
     """Refuse a fixed member that is not held torsionally.
 
     Raises
     ------
     ConfigError
-        ``<fixed>.support.torsional: ...`` naming the arrangement and how to hold it.
+        ``<fixed>.support.torsional: ...`` (an elastic ring: the field of its rim supports
+        that leaves it free) naming the arrangement and how to hold it.
     """
     fixed = gear_set.operating.fixed_member
-    if getattr(gear_set, fixed).support.torsional <= 0:
+    held, field = torsional_hold(gear_set, fixed)
+    if not held:
+        example = ('"100 N/um"'
+                   if field == "ring.elastic.supports.tangential" else '"1e9 N*m/rad"')
         raise ConfigError(
-            f"{fixed}.support.torsional",
+            field,
             f"operating.fixed_member is {fixed!r} ({arrangement(gear_set)} arrangement) but the "
             f"{fixed} is torsionally free: hold it with a stiff torsional support "
-            f"(e.g. {fixed}.support.torsional = \"1e9 N*m/rad\") or change operating.fixed_member",
+            f"(e.g. {field} = {example}) or change operating.fixed_member",
         )
 
 
@@ -50,8 +70,8 @@ def arrangement_notes(gear_set: GearSet) -> list[str]:
     """One-line notes about a consistent arrangement (empty when there is nothing to say)."""
     op = gear_set.operating
     out = output_member(gear_set)
-    free_in = getattr(gear_set, op.input_member).support.torsional <= 0
-    free_out = getattr(gear_set, out).support.torsional <= 0
+    free_in = not torsional_hold(gear_set, op.input_member)[0]
+    free_out = not torsional_hold(gear_set, out)[0]
     if free_in and free_out:
         return [
             f"{gear_set.name}: the output member ({out}) has no torsional load "

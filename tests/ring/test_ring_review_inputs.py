@@ -4,8 +4,10 @@ resolve, convergence limits the reduction cannot meet, and how an elastic ring i
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from herringbone.config import load_gear_set
+from herringbone.errors import ConfigError
 from herringbone.model.assembly import build_model
 from herringbone.model.rim_roundness import installed_roundness, rim_deviation
 
@@ -52,3 +54,26 @@ def test_turning_rim_without_supports_builds():
     k, g = model.K_speed(500.0), model.G(500.0)
     assert np.all(np.isfinite(k)) and np.allclose(k, k.T, atol=1e-9 * np.abs(k).max())
     assert np.allclose(g, -g.T, atol=1e-9 * np.abs(g).max())
+
+
+@pytest.mark.parametrize(("supports", "field"), [
+    (NO_SUPPORTS, "ring.elastic.supports.tangential"),
+    ({"torsional": 0.0}, "ring.support.torsional"),
+])
+def test_planetary_elastic_ring_must_be_held_by_its_supports(supports, field):
+    """The held ring of a planetary set is held by its rim supports: none along the rim is a
+    torsionally free fixed member (was accepted, leaving a rigid-body mode)."""
+    base = {"ring": {"model": "elastic", "support": {"torsional": 0.0}
+                     if field == "ring.support.torsional" else {},
+                     "elastic": {"elements": 24, "supports": supports}}}
+    with pytest.raises(ConfigError, match=rf"^{field}: .*torsionally free"):
+        _load("example:sondkar2012_planetary", base)
+
+
+def test_planetary_elastic_ring_held_by_given_tangential_supports():
+    """ring.support is only the supports' default: given tangential supports hold the ring
+    even with ring.support.torsional = 0 (was refused)."""
+    gs = _load("example:sondkar2012_planetary", {"ring": {
+        "model": "elastic", "support": {"torsional": 0.0},
+        "elastic": {"elements": 24, "supports": {"tangential": "150 N/um"}}}})
+    assert gs.ring.elastic.supports.tangential == pytest.approx(150e6)
