@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from herringbone.errors import ConfigError
 from herringbone.model.assembly import Model
 from herringbone.model.rim_roundness import installed_roundness
 
@@ -138,7 +139,14 @@ def error_harmonics(model: Model, errors=None) -> ErrorHarmonics:
             add(-h.order * ratio[member], a, f"{member}_indexing {h.order}")
     outward = np.stack([v[j] @ _translation(model, "ring", [math.cos(t), math.sin(t), 0.0])
                         for j, t in enumerate(psi)])
-    for h in err.ring_roundness:
+    for i, h in enumerate(err.ring_roundness):
+        if model.ring is not None and 4 * h.order > model.ring.n_elements:
+            # n_e rim nodes cannot tell order k from n_e - k; below 4 elements per wave the
+            # polygon's slope and bending of the wave are off by several per cent
+            raise ConfigError(
+                f"errors.ring_roundness.{i}.order",
+                f"order {h.order} is too fine for the elastic ring's {model.ring.n_elements} "
+                f"rim elements: it needs 4 per wave (ring.elastic.elements >= {4 * h.order})")
         if model.ring is None:
             a = -outward * h.amplitude * np.exp(1j * (h.order * psi + h.phase))
         else:  # the rim's installed out-of-round shape (herringbone.model.rim_roundness)
@@ -183,7 +191,6 @@ def static_error_force(model: Model, errors=None) -> np.ndarray:
     ConfigError
         If an error turns with a member (runout, indexing, roundness).
     """
-    from herringbone.errors import ConfigError
 
     h = error_harmonics(model, errors)
     if h.order.size:

@@ -5,10 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from herringbone.cli import main
 from herringbone.config import load_gear_set
 from herringbone.errors import ConfigError
 from herringbone.model.assembly import build_model
+from herringbone.model.errors import error_harmonics
 from herringbone.model.rim_roundness import installed_roundness, rim_deviation
 
 NO_SUPPORTS = {name: 0.0 for name in ("radial", "tangential", "axial", "tilting", "torsional")}
@@ -77,3 +81,31 @@ def test_planetary_elastic_ring_held_by_given_tangential_supports():
         "model": "elastic", "support": {"torsional": 0.0},
         "elastic": {"elements": 24, "supports": {"tangential": "150 N/um"}}}})
     assert gs.ring.elastic.supports.tangential == pytest.approx(150e6)
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.integers(min_value=7, max_value=1000))
+def test_roundness_order_the_rim_cannot_resolve(order):
+    """24 rim nodes cannot tell order k from 24 - k (order 23 gave order 1's answer, 30 order
+    6's): below 4 elements per wave the order is refused, naming it."""
+    model = build_model(_gear_set(
+        errors={"ring_roundness": [{"order": 2, "amplitude": "1 um"},
+                                   {"order": order, "amplitude": "1 um"}]}))
+    with pytest.raises(ConfigError, match=r"^errors\.ring_roundness\.1\.order: .*>= "
+                       rf"{4 * order}\)"):
+        error_harmonics(model)
+
+
+def test_roundness_order_at_four_elements_per_wave_is_taken():
+    model = build_model(_gear_set(errors={"ring_roundness": [{"order": 6, "amplitude": "1 um"}]}))
+    h = error_harmonics(model)
+    assert h.order.size == 1 and np.all(np.isfinite(h.amplitude)) and np.any(h.amplitude)
+
+
+def test_cli_roundness_order_too_fine(tmp_path, capsys):
+    path = tmp_path / "fine.toml"
+    path.write_text('extends = "example:sondkar2012_thin_ring"\n[errors]\n'
+                    'ring_roundness = [{order = 13, amplitude = "5 um"}]\n')
+    assert main(["load-sharing", str(path), "--torque", "100:200:2"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "errors.ring_roundness.0.order" in err[0]
