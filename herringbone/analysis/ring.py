@@ -15,6 +15,7 @@ import numpy as np
 import scipy.linalg
 
 from herringbone.analysis.modal import RIGID_RTOL, modes_of
+from herringbone.config.io import parse_gear_set
 from herringbone.config.schema import GearSet
 from herringbone.errors import ConfigError
 from herringbone.model.assembly import Model, build_model
@@ -39,7 +40,7 @@ def elastic_variant(gear_set: GearSet, **elastic) -> GearSet:
     data = gear_set.model_dump()
     data["ring"]["model"] = "elastic"
     data["ring"]["elastic"].update(elastic)
-    return GearSet.model_validate(data)
+    return parse_gear_set(data, "ring.elastic")
 
 
 def _elastic_frequencies(model: Model) -> np.ndarray:
@@ -88,8 +89,20 @@ def ring_convergence(
         raise ConfigError("--max-frequency", "no elastic mode of the full model lies below it")
     rows = []
     for limit in limits:
-        model = build_model(elastic_variant(gear_set, reduction="craig-bampton", mode_limit=limit))
+        try:
+            variant = elastic_variant(gear_set, reduction="craig-bampton", mode_limit=limit)
+        except ConfigError as exc:
+            if exc.field != "ring.elastic.mode_limit":
+                raise
+            raise ConfigError("--limits", f"{limit:g} Hz: {exc.problem}") from None
+        model = build_model(variant)
         f = _elastic_frequencies(model)[:n_ref]
+        if f.size < n_ref:
+            raise ConfigError(
+                "--max-frequency",
+                f"the {limit:g} Hz reduction has {f.size} elastic modes, fewer than the "
+                f"{n_ref} of the full model below {max_frequency_hz:g} Hz: lower --max-frequency "
+                "or raise --limits")
         error = np.abs(f / reference[:n_ref] - 1.0)
         red = model.ring.reduction
         rows.append((limit, red.n_modes, model.dofs.size, red.next_hz, float(error.max())))

@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from herringbone.analysis.ring import ring_convergence
 from herringbone.cli import main
 from herringbone.config import load_gear_set
 from herringbone.errors import ConfigError
@@ -109,3 +110,17 @@ def test_cli_roundness_order_too_fine(tmp_path, capsys):
     assert main(["load-sharing", str(path), "--torque", "100:200:2"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "errors.ring_roundness.0.order" in err[0]
+
+
+def test_convergence_limits_out_of_range_and_too_high_max_frequency(tmp_path, capsys):
+    gs = _gear_set()
+    with pytest.raises(ConfigError, match=r"^--limits: 1e\+30 Hz: .*plausible range"):
+        ring_convergence(gs, [5e3, 1e30], 2500.0)
+    with pytest.raises(ConfigError, match=r"^--max-frequency: the 5000 Hz reduction has"):
+        ring_convergence(gs, [5e3], 1e8)
+    path = tmp_path / "ring.toml"
+    path.write_text('extends = "example:sondkar2012"\n[ring]\nmodel = "elastic"\n'
+                    "[ring.elastic]\nelements = 24\n")
+    assert main(["ring", str(path), "--limits", "1e30"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: --limits")
