@@ -3,9 +3,12 @@
 At each input speed ``W`` (rpm of the input member, signed by ``operating.direction``) the
 undamped gyroscopic problem ``M q'' + W G1 q' + K q = 0`` is solved (Sec. 3.3: the free
 vibration analysis is undamped; ``damped=True`` adds the LTI damping) in the block-diagonal
-modal basis of :class:`~herringbone.analysis.complex_modes.ModalBasis`, and the modes are
-tracked across speeds with :func:`~herringbone.analysis.tracking.track` inside each block
-(blocks never mix, so branches of different blocks cross freely).
+modal basis of :class:`~herringbone.analysis.complex_modes.ModalBasis`, block by block
+(blocks never mix, so branches of different blocks cross freely). By default the branches
+are continued in speed (:mod:`herringbone.analysis.campbell_continuation`: perturbation from
+the previous speed refined by Rayleigh-quotient iterations, exact solves where branches come
+close); ``method="full"`` solves every speed and tracks the modes afterwards with
+:func:`~herringbone.analysis.tracking.track` (:mod:`herringbone.analysis.campbell_sweep`).
 
 A degenerate pair at rest (translational-tilting pairs of a symmetric set) is split by first
 order perturbation: inside each cluster of equal eigenvalues the basis is rotated to diagonalise
@@ -36,12 +39,14 @@ import numpy as np
 import xarray as xr
 from threadpoolctl import threadpool_limits
 
+from herringbone.analysis.campbell_continuation import continuation_sweep
+from herringbone.analysis.campbell_sweep import block_sweep
 from herringbone.analysis.complex_modes import ModalBasis
 from herringbone.analysis.crossings import find_crossings
 from herringbone.analysis.modal import modes_of
 from herringbone.analysis.operating_point import operating_marker
 from herringbone.analysis.stability import instability_ranges, order_crossings, order_lines
-from herringbone.analysis.tracking import direction_labels, frequency_clusters, track
+from herringbone.analysis.tracking import direction_labels
 from herringbone.errors import ConfigError
 from herringbone.results.campbell import CampbellResult, campbell_dataset
 from herringbone.results.metadata import run_metadata
@@ -49,6 +54,7 @@ from herringbone.results.metadata import run_metadata
 MOVE_RTOL = 1e-6  # relative frequency change over the sweep below which a branch is "none"
 DEFAULT_SPEED_RPM = np.linspace(0.0, 20_000.0, 21)  # the dissertation's range (Sec. 3.4)
 RPM = 2 * np.pi / 60  # rad/s per rpm
+METHODS = ("continuation", "full")
 FLOATING = {  # Sec. 3.4 / Fig. 3.4: the floating configurations of the inertia studies
     "sun": {"radial": 1e6, "tilting": 5e4},
     "ring": {"radial": 1e7, "tilting": 1e5},
@@ -71,86 +77,6 @@ def check_speeds(speed_rpm, field: str = "speed_rpm") -> np.ndarray:
     if s.size > 1 and (np.diff(s) <= 0).any():
         raise ConfigError(field, "speeds must increase strictly (modes are tracked)")
     return s
-
-
-def _split_degenerate(lam, right, left, d_a):
-    """Rotate clusters of equal eigenvalues onto the first-order perturbation eigenvectors."""
-    right, left = right.copy(), left.copy()
-    for group in frequency_clusters(lam.imag):
-        if np.ptp(lam.real[group]) > 1e-9 * np.abs(lam[group]).max():
-            continue
-        p = left[:, group].T @ d_a @ right[:, group]
-        _, x = np.linalg.eig(p)
-        if np.linalg.cond(x) > 1e8:
-            continue
-        right[:, group] = right[:, group] @ x
-        left[:, group] = np.linalg.solve(x, left[:, group].T).T
-    return right, left
-
-
-def _block_sweep(basis: ModalBasis, index: int, speeds: np.ndarray, on_step=None):
-    """Tracked branches of one block: frequency, damping ratio, slope and step-0 vector.
-
-    Vectors are compared in the energy coordinates ``y = [Omega eta; eta']`` of the block.
-    """
-    b = basis.blocks[index]
-    m = b.size
-    om = basis.omega[b]
-    g = basis.g[np.ix_(b, b)]
-    k2 = basis.k2[np.ix_(b, b)]
-    d_a = np.zeros((2 * m, 2 * m))
-    d_a[m:, m:] = -g  # dA/dW at W = 0, the same in z = [eta; eta'] and y coordinates
-    steps = speeds.size
-    lam_all = np.empty((steps, m), dtype=complex)
-    slope = np.empty((steps, m))
-    vec = np.empty((steps, 2 * m, m), dtype=complex)
-    first_y = None
-    for s, w in enumerate(speeds):
-        fast = None
-        if basis.turning and not basis.damped:
-            fast = basis.conservative_block_eig(index, w)
-        if fast is not None:
-            omega, y, slope[s] = fast
-            lam = 1j * omega
-            if s == 0:  # at W = 0 this is the held-carrier S, left eigenvectors conj(y)
-                y, _ = _split_degenerate(lam, y, y.conj(), d_a)
-        elif basis.damped or basis.turning:
-            lam, right, left = basis.block_eig(index, w)
-            # One of each pair: Im > 0 first; a divergent real pair gives its growing root.
-            pick = np.lexsort((-lam.real, -lam.imag))[:m]
-            lam, right, left = lam[pick], right[:, pick], left[:, pick]
-            if s == 0:
-                right, left = _split_degenerate(lam, right, left, d_a)
-            # d(lambda)/dW = l^T (dA/dW) r, dA/dW = [[0, 0], [-2 W k2, -g]].
-            d_low = -2 * w * k2 @ right[:m] - g @ right[m:]
-            slope[s] = np.einsum("im,im->m", left[m:], d_low).imag
-            y = np.vstack([om[:, None] * right[:m], right[m:]])
-        else:
-            omega, y = basis.undamped_block_eig(index, w)
-            lam = 1j * omega
-            if s == 0:  # left eigenvectors of the skew-symmetric S are conj(y)
-                y, _ = _split_degenerate(lam, y, y.conj(), d_a)
-            # d(omega)/dW = Im(y^H dS/dW y) = -2 u^T g v for y_2 = u + i v (g skew).
-            u, v = y[m:].real, y[m:].imag
-            slope[s] = -2 * np.sum(u * (g @ v), axis=0)
-        lam_all[s] = lam
-        vec[s] = y / np.linalg.norm(y, axis=0)
-        if on_step is not None:
-            on_step()
-        if s == 0:
-            first_y = vec[0]
-    freq = np.abs(lam_all.imag) / (2 * np.pi)
-    order, _, min_mac = track(freq, vec, speeds)
-    take = np.take_along_axis
-    lam_t = take(lam_all, order, axis=1)
-    z0 = np.vstack([first_y[:m] / om[:, None], first_y[m:]])  # back to z = [eta; eta']
-    return {
-        "frequency": take(freq, order, axis=1),
-        "damping": -lam_t.real / np.maximum(np.abs(lam_t), 1e-300),
-        "slope": take(slope, order, axis=1),
-        "z0": z0,
-        "min_mac": min_mac,
-    }
 
 
 def _branch_labels(basis: ModalBasis, index: int, z0: np.ndarray):
@@ -188,6 +114,7 @@ def campbell(
     modal=None,
     damped: bool = False,
     progress=None,
+    method: str = "continuation",
 ) -> CampbellResult:
     """Natural frequencies against input speed, tracked, with mesh-order crossings.
 
@@ -206,6 +133,11 @@ def campbell(
         Include the LTI damping (default: undamped, as Sondkar Sec. 3.3).
     progress : callable, optional
         ``progress(done, total)`` after each (symmetry block, speed) eigenproblem.
+    method : {"continuation", "full"}
+        ``"continuation"``: the undamped branches are continued in speed
+        (:mod:`herringbone.analysis.campbell_continuation`; damped, or a divergence with a
+        turning carrier, solves per speed); ``"full"``: one block eigensolve per speed and
+        MAC tracking afterwards (the reference).
 
     Returns
     -------
@@ -225,6 +157,9 @@ def campbell(
     orders = tuple(int(o) for o in orders)
     if any(o < 1 for o in orders):
         raise ConfigError("orders", f"mesh orders must be positive integers, got {orders}")
+    if method not in METHODS:
+        raise ConfigError("method", f"unknown method {method!r}; choose one of "
+                          f"{', '.join(METHODS)}")
     if max_frequency_hz is not None and not max_frequency_hz > 0:
         raise ConfigError("max_frequency_hz", f"must be positive, got {max_frequency_hz!r}")
     modal = modes_of(model, modal)
@@ -245,7 +180,12 @@ def campbell(
     for i in range(len(basis.blocks)):
         # Many small eigenproblems: one BLAS thread is several times faster on few cores.
         with threadpool_limits(limits=1, user_api="blas"):
-            sweep = _block_sweep(basis, i, w, step if progress is not None else None)
+            on_step = step if progress is not None else None
+            sweep = None
+            if method == "continuation":
+                sweep = continuation_sweep(basis, i, w, on_step)
+            if sweep is None:  # (returned before any step)
+                sweep = block_sweep(basis, i, w, on_step)
         labels["block"].append(np.full(basis.blocks[i].size, i))
         for k in parts:
             parts[k].append(sweep[k])
@@ -255,7 +195,7 @@ def campbell(
         labels["mode"].append(mode)
         labels["tilt"].append(tilt)
     freq = np.hstack(parts["frequency"])
-    marker = operating_marker(model, speeds, parts["frequency"], lambda i, n: _block_sweep(
+    marker = operating_marker(model, speeds, parts["frequency"], lambda i, n: block_sweep(
         basis, i, np.array([sign * n * RPM]))["frequency"][0])
     arrays = {
         "frequency": freq,
@@ -308,7 +248,8 @@ def campbell(
         "overdamped_modes": int((~oscillatory).sum()),
         **run_metadata(
             model, analysis="gyroscopic Campbell diagram",
-            method="complex modes in the real modal basis, MAC tracking",
+            method="complex modes in the real modal basis, " + (
+                "continuation in speed" if method == "continuation" else "MAC tracking"),
             speed=f"{speeds[0]:g}-{speeds[-1]:g} rpm of the input member ({speeds.size} speeds)",
             damping=None if damped else "undamped",
         ),
