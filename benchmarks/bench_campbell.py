@@ -1,50 +1,82 @@
-"""Benchmark: a 201-speed Campbell diagram of sondkar2012, 0-20,000 rpm (target < 5 s).
+"""Benchmark: a 201-speed Campbell diagram, 0-20,000 rpm (target: 10x one full state-space
+eigenvalue solve per speed).
 
-Run ``python benchmarks/bench_campbell.py``; record the numbers in docs/gyroscopic.md.
-Times the model build and real modal analysis separately from the sweep, and compares the
-block-diagonal modal basis with one full state-space eigen-solution per speed.
+Run ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_campbell.py [--repeat 5]``; record the
+numbers in docs/gyroscopic.md. Times the model build and real modal analysis separately from
+the sweep, and compares the continuation in speed (default), the per-speed block solve
+(``method="full"``) and one full state-space eigenvalue solve per speed, all with one BLAS
+thread, for example:sondkar2012 (carrier held) and example:sondkar2012_planetary (turning).
 """
 
 from __future__ import annotations
 
+import argparse
+import os
 import time
+import warnings
 
 import numpy as np
 import scipy.linalg
+from threadpoolctl import threadpool_limits
 
 
-def main() -> None:
+def _best(fn, repeat: int) -> list[float]:
+    runs = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        runs.append(time.perf_counter() - start)
+    return runs
+
+
+def bench(name: str, repeat: int) -> None:
     from herringbone.analysis.campbell import campbell
     from herringbone.analysis.complex_modes import state_matrix
     from herringbone.api import build_model, load_gear_set, modal_analysis
 
     t0 = time.perf_counter()
-    model = build_model(load_gear_set("example:sondkar2012"))
+    model = build_model(load_gear_set(name))
     modal = modal_analysis(model)
     t1 = time.perf_counter()
     speeds = np.linspace(0.0, 20_000.0, 201)
-    runs = []
-    for _ in range(3):
-        start = time.perf_counter()
-        result = campbell(model, speeds, modal=modal)
-        runs.append(time.perf_counter() - start)
+    result = campbell(model, speeds, modal=modal)
+    runs = _best(lambda: campbell(model, speeds, modal=modal), repeat)
+    runs_full = _best(lambda: campbell(model, speeds, modal=modal, method="full"), repeat)
     t_cold = time.perf_counter()
-    campbell(build_model(load_gear_set("example:sondkar2012")), speeds)
+    campbell(build_model(load_gear_set(name)), speeds)
     cold = time.perf_counter() - t_cold
-    # Reference cost: eigenvalues only of the full 2 x 126 state matrix at every speed.
+    # Reference cost: eigenvalues only of the full 2 x dof state matrix at every speed.
     g1 = model.G(1.0)
-    start = time.perf_counter()
-    for n in speeds[::20]:
-        scipy.linalg.eigvals(state_matrix(model.M, model.K, n * 2 * np.pi / 60 * g1))
-    full = (time.perf_counter() - start) * speeds.size / speeds[::20].size
-    print(f"DOF {model.dofs.size}, state {2 * model.dofs.size}, branches "
+
+    def full_state():
+        for n in speeds[::20]:
+            w = n * 2 * np.pi / 60
+            scipy.linalg.eigvals(state_matrix(model.M, model.K_speed(w), w * g1))
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        full = min(_best(full_state, max(1, repeat // 2))) * speeds.size / speeds[::20].size
+    print(f"== {name}: DOF {model.dofs.size}, state {2 * model.dofs.size}, branches "
           f"{result.frequency_hz.shape[1]}, blocks {result.dataset.attrs['blocks']}")
     print(f"build + real modes: {t1 - t0:.2f} s")
-    print(f"campbell 201 speeds (modes given): best {min(runs):.2f} s, runs "
-          f"{', '.join(f'{r:.2f}' for r in runs)}")
+    print(f"campbell 201 speeds (modes given): best {min(runs):.3f} s, runs "
+          f"{', '.join(f'{r:.3f}' for r in runs)}")
+    print(f"campbell 201 speeds, method='full' (per-speed block solve + tracking): best "
+          f"{min(runs_full):.3f} s")
     print(f"campbell 201 speeds from the config (build + modes + sweep): {cold:.2f} s")
     print(f"full state-space eigenvalues only, extrapolated to 201 speeds: {full:.2f} s")
+    print(f"speed-up full state-space / continuation (best wall): {full / min(runs):.1f} x; "
+          f"method='full' / continuation: {min(runs_full) / min(runs):.1f} x")
     print(f"max percentage change 0-20,000 rpm: {result.max_percentage_change():.3f} %")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repeat", type=int, default=5, help="runs of each sweep (best)")
+    args = parser.parse_args()
+    warnings.simplefilter("ignore")  # the example's rigid-body arrangement note
+    print(f"load average (1, 5, 15 min): {os.getloadavg()}")
+    for name in ("example:sondkar2012", "example:sondkar2012_planetary"):
+        bench(name, args.repeat)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ import numpy as np
 import xarray as xr
 from threadpoolctl import threadpool_limits
 
-from herringbone.analysis.campbell_continuation import continuation_sweep
+from herringbone.analysis.campbell_continuation import continuation_blocks
 from herringbone.analysis.campbell_sweep import block_sweep
 from herringbone.analysis.complex_modes import ModalBasis
 from herringbone.analysis.crossings import find_crossings
@@ -177,15 +177,15 @@ def campbell(
         done[0] += 1
         progress(done[0], total)
 
-    for i in range(len(basis.blocks)):
-        # Many small eigenproblems: one BLAS thread is several times faster on few cores.
-        with threadpool_limits(limits=1, user_api="blas"):
-            on_step = step if progress is not None else None
-            sweep = None
-            if method == "continuation":
-                sweep = continuation_sweep(basis, i, w, on_step)
-            if sweep is None:  # (returned before any step)
-                sweep = block_sweep(basis, i, w, on_step)
+    on_step = step if progress is not None else None
+    # Many small eigenproblems: one BLAS thread is several times faster on few cores.
+    with threadpool_limits(limits=1, user_api="blas"):
+        sweeps = [None] * len(basis.blocks)
+        if method == "continuation":
+            sweeps = continuation_blocks(basis, w, on_step)
+        sweeps = [s if s is not None else block_sweep(basis, i, w, on_step)
+                  for i, s in enumerate(sweeps)]
+    for i, sweep in enumerate(sweeps):
         labels["block"].append(np.full(basis.blocks[i].size, i))
         for k in parts:
             parts[k].append(sweep[k])

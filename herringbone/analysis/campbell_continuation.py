@@ -25,15 +25,18 @@ frequency predictor). A step that does not converge in ``MAX_ITER`` iterations i
 full and assigned the same way. Exactly degenerate pairs that do not split (couplings at
 round-off, ``COUPLING_FLOOR``) keep their vectors, as the tracker's cluster alignment does.
 
+All blocks are advanced together: each is padded to the largest block with decoupled modes
+above its spectrum (exact eigenvectors, zero couplings, dropped from the results) and the
+iterations run on stacked arrays, so the Python overhead is paid once per speed.
+
 A turning carrier whose ``K(W)`` is not positive definite somewhere in the sweep (divergence)
-and the damped problem are not Hermitian: :func:`continuation_sweep` returns ``None`` and the
-caller uses the per-speed solve.
+and the damped problem are not Hermitian: such blocks come back ``None`` and the caller uses
+the per-speed solve for them.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dtrtri
 from scipy.optimize import linear_sum_assignment
 from scipy.sparse.csgraph import connected_components
 
@@ -43,64 +46,96 @@ from herringbone.analysis.tracking import FREQUENCY_WEIGHT, mac
 
 GAP_RATIO = 0.1  # coupling / frequency gap above which two branches are "close"
 COUPLING_FLOOR = 1e-13  # couplings below this times the largest frequency are round-off
-EIG_RTOL = 1e-9  # accepted second-order eigenvalue term (the error is ~ its square root
-#                   times itself: ~1e-13 relative), relative to the frequency
+EIG_RTOL = 1e-9  # accepted second-order eigenvalue term, relative to the frequency (the
+#                   third-order rest is about VEC_TOL times smaller)
 VEC_TOL = 1e-4  # accepted first-order vector correction (the result is then ~VEC_TOL^2)
 MAX_ITER = 8
 
 
-class _Block:
-    """Matrices of one block in the coordinates ``x = [L^T eta; eta']`` at each speed."""
-
-    def __init__(self, basis: ModalBasis, index: int):
-        b = basis.blocks[index]
-        self.m = b.size
-        self.om = basis.omega[b]
-        self.g = basis.g[np.ix_(b, b)]
-        self.k2 = basis.k2[np.ix_(b, b)]
-        self.turning = basis.turning
-
-    def upper(self, w: float):
-        """``(L^T, L^-T)`` at speed ``w`` (None with the carrier held: ``L = Omega``), or False
-        where ``K(W)`` is not positive definite."""
-        if not self.turning:
-            return None
-        try:
-            lt = np.linalg.cholesky(np.diag(self.om**2) + w**2 * self.k2).T
-        except np.linalg.LinAlgError:
-            return False
-        return lt, dtrtri(lt, lower=0)[0]
-
-    def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
-        """``S(W) [a b]`` for real ``ab`` (2 m, k), using the block structure of ``S``."""
-        m = self.m
-        top, bot = ab[:m], ab[m:]
-        if lt is None:
-            return np.vstack([self.om[:, None] * bot, -self.om[:, None] * top - w * (self.g @ bot)])
-        return np.vstack([lt[0] @ bot, -(lt[0].T @ top) - w * (self.g @ bot)])
-
-    def to_x(self, y: np.ndarray, lt) -> np.ndarray:
-        """Rest energy coordinates ``[Omega eta; eta']`` to ``x``."""
-        if lt is None:
-            return y.copy()
-        return np.vstack([lt[0] @ (y[: self.m] / self.om[:, None]), y[self.m:]])
-
-    def to_rest(self, x: np.ndarray, lt) -> np.ndarray:
-        """``x`` to unit vectors in the rest energy coordinates."""
-        if lt is not None:
-            eta = lt[1] @ x[: self.m]
-            x = np.vstack([self.om[:, None] * eta, x[self.m:]])
-        return x / np.linalg.norm(x, axis=0)
+def _swap(a: np.ndarray) -> np.ndarray:
+    return np.swapaxes(a, -1, -2)
 
 
 def _real(x: np.ndarray) -> np.ndarray:
-    """``[Re x, Im x]``, shape (2 m, 2 m)."""
-    return np.hstack([x.real, x.imag])
+    """``[Re x, Im x]`` along the last axis."""
+    return np.concatenate([x.real, x.imag], axis=-1)
 
 
 def _complex(ab: np.ndarray) -> np.ndarray:
-    m = ab.shape[1] // 2
-    return ab[:, :m] + 1j * ab[:, m:]
+    m = ab.shape[-1] // 2
+    return ab[..., :m] + 1j * ab[..., m:]
+
+
+class _Stack:
+    """The blocks ``indices`` padded to one size ``M`` and stacked (block first).
+
+    ``x = [L^T eta; eta']`` of each block in rows ``[0, M)`` and ``[M, 2 M)``; the padding
+    modes sit above the block's spectrum, uncoupled.
+    """
+
+    def __init__(self, basis: ModalBasis, indices: list[int], speeds: np.ndarray):
+        self.indices = indices
+        self.sizes = [basis.blocks[i].size for i in indices]
+        nb, size = len(indices), max(self.sizes)
+        self.size = size
+        self.om = np.empty((nb, size))
+        self.g = np.zeros((nb, size, size))
+        k2 = np.zeros((nb, size, size))
+        for j, i in enumerate(indices):
+            b = basis.blocks[i]
+            m = b.size
+            self.om[j, :m] = basis.omega[b]
+            self.om[j, m:] = basis.omega[b].max() * (1.5 + 0.01 * np.arange(size - m))
+            self.g[j, :m, :m] = basis.g[np.ix_(b, b)]
+            k2[j, :m, :m] = basis.k2[np.ix_(b, b)]
+        self.lt = self.lt_inv = None
+        if basis.turning:  # L^T(W) and its inverse at every speed, (step, block, M, M)
+            k = np.eye(size) * self.om[None, :, None, :] ** 2 + (
+                speeds[:, None, None, None] ** 2 * k2[None])
+            self.lt = _swap(np.linalg.cholesky(k))
+            self.lt_inv = np.linalg.inv(self.lt)
+
+    def frame(self, s: int, j=slice(None)):
+        """``(L^T, L^-T)`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
+        return None if self.lt is None else (self.lt[s, j], self.lt_inv[s, j])
+
+    def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
+        """``S(W) [a b]`` for real ``ab`` (block, 2 M, k), using the structure of ``S``."""
+        n = self.size
+        top, bot = ab[:, :n], ab[:, n:]
+        gyro = w * (self.g @ bot)
+        if lt is None:
+            om = self.om[:, :, None]
+            return np.concatenate([om * bot, -om * top - gyro], axis=1)
+        return np.concatenate([lt[0] @ bot, -(_swap(lt[0]) @ top) - gyro], axis=1)
+
+    def to_x(self, y: np.ndarray, lt) -> np.ndarray:
+        """Rest energy coordinates ``[Omega eta; eta']`` (block, 2 M, k) to ``x``."""
+        if lt is None:
+            return y
+        n = self.size
+        return np.concatenate([lt[0] @ (y[:, :n] / self.om[:, :, None]), y[:, n:]], axis=1)
+
+    def to_rest(self, x: np.ndarray, lt, j=slice(None)) -> np.ndarray:
+        """``x`` (block, 2 M, k) to unit vectors in the rest energy coordinates."""
+        if lt is not None:
+            n = self.size
+            x = np.concatenate([self.om[j, :, None] * (lt[1] @ x[:, :n]), x[:, n:]], axis=1)
+        return x / np.linalg.norm(x, axis=1, keepdims=True)
+
+    def pad(self, j: int, y: np.ndarray) -> np.ndarray:
+        """Block ``j``'s (2 m, m) rest vectors into (2 M, M), the padding modes' own added."""
+        n, m = self.size, self.sizes[j]
+        out = np.zeros((2 * n, n), dtype=complex)
+        out[:m, :m], out[n:n + m, :m] = y[:m], y[m:]
+        k = np.arange(m, n)
+        out[k, k], out[n + k, k] = 1 / np.sqrt(2), 1j / np.sqrt(2)  # S y = i omega y
+        return out
+
+    def unpad(self, j: int, y: np.ndarray) -> np.ndarray:
+        """(..., 2 M, M) to block ``j``'s (..., 2 m, m)."""
+        n, m = self.size, self.sizes[j]
+        return np.concatenate([y[..., :m, :m], y[..., n:n + m, :m]], axis=-2)
 
 
 def _orthonormal(ab: np.ndarray) -> np.ndarray:
@@ -109,17 +144,17 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     That is ``sqrt 2 ab`` orthogonal. Newton-Schulz steps ``ab (3/2 - ab^T ab)`` (products
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
-    gram = ab.T @ ab
-    err = np.abs(2.0 * gram - np.eye(ab.shape[1])).max()
+    eye = np.eye(ab.shape[-1])
+    gram = _swap(ab) @ ab
+    err = np.abs(2.0 * gram - eye).max()
     if err > 1e-2:
-        r_inv, _ = dtrtri(np.linalg.cholesky(2.0 * gram).T, lower=0)
-        return ab @ r_inv
+        return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
     while True:
-        ab = ab @ (1.5 * np.eye(ab.shape[1]) - gram)
+        ab = ab @ (1.5 * eye - gram)
         err = err * err
         if err < 1e-15:
             return ab
-        gram = ab.T @ ab
+        gram = _swap(ab) @ ab
 
 
 def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
@@ -131,128 +166,169 @@ def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
     return cols[np.argsort(rows)]
 
 
-def _refine(blk: _Block, w: float, lt, ab, prev_rest, f_pred):
+def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
+    """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does."""
+    x = _complex(ab)
+    for j in np.flatnonzero(close.any(axis=(1, 2))):
+        cj = close[j]
+        _, label = connected_components(cj | cj.T, directed=False)
+        for lab in np.unique(label[cj.any(axis=0) | cj.any(axis=1)]):
+            c = np.flatnonzero(label == lab)
+            val, vec = np.linalg.eigh(b[j][np.ix_(c, c)])
+            new = x[j][:, c] @ vec
+            rest = st.to_rest(new[None], st.frame(s, slice(j, j + 1)), slice(j, j + 1))[0]
+            pick = _assign(prev_rest[j][:, c], rest, -val / (2 * np.pi), f_pred[j, c])
+            x[j][:, c] = new[:, pick]
+    return _orthonormal(_real(x))
+
+
+def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
     """Perturbation iterations at one speed from orthonormal ``ab = [Re x, Im x]``.
 
-    Returns (omega, x) or None when not converged in ``MAX_ITER`` iterations.
+    Returns (omega (block, M), x (block, 2 M, M)) or None when not converged.
     """
-    m = blk.m
-    eye = np.eye(m)
-    rot = np.empty((2 * m, 2 * m))
+    n = st.size
+    lt = st.frame(s)
+    eye = np.eye(n)
+    diag = np.arange(n)
     for _ in range(MAX_ITER):
-        t = ab.T @ blk.apply(w, lt, ab)  # [a b]^T S [a b]
-        taa, tab, tba, tbb = t[:m, :m], t[:m, m:], t[m:, :m], t[m:, m:]
+        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M)
+        taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
         b = 1j * ((taa + tbb) + 1j * (tab - tba))  # x^H H x, H = i S, x = a + i b
-        n = 1j * ((taa - tbb) + 1j * (tab + tba))  # x^T H x: coupling to the conjugates
-        mu = b.diagonal().real.copy()
+        cpl = 1j * ((taa - tbb) + 1j * (tab + tba))  # x^T H x: coupling to the conjugates
+        mu = b[:, diag, diag].real.copy()
         omega = -mu
-        floor = COUPLING_FLOOR * np.abs(mu).max()
+        floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
         off = b.copy()
-        np.fill_diagonal(off, 0.0)
-        gap = mu[None, :] - mu[:, None]  # mu_k - mu_j at (j, k)
+        off[:, diag, diag] = 0.0
+        gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
         big = np.abs(off) > floor
         close = big & (np.abs(off) > GAP_RATIO * np.abs(gap))
         if close.any():  # branches come close: solve each cluster in its subspace
-            x = _complex(ab)
-            _, label = connected_components(close | close.T, directed=False)
-            for lab in np.unique(label[close.any(axis=0) | close.any(axis=1)]):
-                c = np.flatnonzero(label == lab)
-                val, vec = np.linalg.eigh(b[np.ix_(c, c)])
-                new = x[:, c] @ vec
-                pick = _assign(prev_rest[:, c], blk.to_rest(new, lt), -val / (2 * np.pi),
-                               f_pred[c])
-                x[:, c] = new[:, pick]
-            ab = _orthonormal(_real(x))
+            ab = _solve_close(st, s, ab, b, close, prev_rest, f_pred)
             continue
         c_pp = np.where(big, off, 0.0) / np.where(big, gap, 1.0)
-        conj_gap = mu[None, :] - omega[:, None]  # conjugates at +omega_j
-        d_np = n / conj_gap
-        second = np.sum(np.abs(c_pp) ** 2 * gap, axis=0) + np.sum(
-            np.abs(d_np) ** 2 * conj_gap, axis=0)
-        step = max(np.abs(c_pp).max(initial=0.0), np.abs(d_np).max(initial=0.0))
+        conj_gap = mu[:, None, :] - omega[:, :, None]  # conjugates at +omega_j
+        d_np = cpl / conj_gap
+        second = np.sum(np.abs(c_pp) ** 2 * gap, axis=1) + np.sum(
+            np.abs(d_np) ** 2 * conj_gap, axis=1)
+        step = max(np.abs(c_pp).max(), np.abs(d_np).max())
         # x <- x (I + C) + conj(x) D, in real form.
         cr, ci, dr, di = c_pp.real, c_pp.imag, d_np.real, d_np.imag
-        rot[:m, :m], rot[:m, m:] = eye + cr + dr, ci + di
-        rot[m:, :m], rot[m:, m:] = di - ci, eye + cr - dr
+        rot = np.concatenate([np.concatenate([eye + cr + dr, ci + di], axis=2),
+                              np.concatenate([di - ci, eye + cr - dr], axis=2)], axis=1)
         ab = ab @ rot
-        if step > 1e-7:  # the orthonormality error is ~step^2: negligible below
-            ab = _orthonormal(ab)
         if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step <= VEC_TOL:
+            # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
             return -(mu + second), _complex(ab)
+        ab = _orthonormal(ab)
     return None
 
 
-def _slopes(blk: _Block, w: np.ndarray, omega: np.ndarray, y: np.ndarray) -> np.ndarray:
+def _slopes(basis: ModalBasis, index: int, w, omega, y) -> np.ndarray:
     """``d omega / dW`` (step, branch) of unit rest-coordinate vectors ``y`` (step, 2 m, m)."""
-    m = blk.m
-    if not blk.turning:  # -2 u^T g v for y_2 = u + i v (g skew), as the reference
+    b = basis.blocks[index]
+    m = b.size
+    g = basis.g[np.ix_(b, b)]
+    if not basis.turning:  # -2 u^T g v for y_2 = u + i v (g skew), as the reference
         u, v = y[:, m:].real, y[:, m:].imag
-        return -2 * np.sum(u * (blk.g @ v), axis=1)
-    eta = y[:, :m] / blk.om[None, :, None]
+        return -2 * np.sum(u * (g @ v), axis=1)
+    eta = y[:, :m] / basis.omega[b][None, :, None]
     lam = 1j * omega
-    eg = np.sum(eta.conj() * (blk.g @ eta), axis=1)
-    ek = np.sum(eta.conj() * (blk.k2 @ eta), axis=1)
+    p, q = eta.real, eta.imag
+    k2 = basis.k2[np.ix_(b, b)]
+    eg = 2j * np.sum(p * (g @ q), axis=1)  # eta^H g eta, g skew
+    ek = np.sum(p * (k2 @ p) + q * (k2 @ q), axis=1)  # eta^H k2 eta, k2 symmetric
     num = eg * lam + 2 * w[:, None] * ek
     den = 2 * lam * np.sum(np.abs(eta) ** 2, axis=1) + w[:, None] * eg
     return (-num / den).imag
 
 
-def continuation_sweep(basis: ModalBasis, index: int, speeds: np.ndarray, on_step=None):
-    """Tracked branches of one block by continuation in speed (see the module docstring).
+def _positive_definite(basis: ModalBasis, index: int, speeds: np.ndarray) -> bool:
+    """``K(W) = Omega^2 + W^2 k2`` positive definite at every speed (always, carrier held)."""
+    if not basis.turning:
+        return True
+    b = basis.blocks[index]
+    k = np.diag(basis.omega[b] ** 2) + speeds[:, None, None] ** 2 * basis.k2[np.ix_(b, b)]
+    try:
+        np.linalg.cholesky(k)
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> list:
+    """Tracked branches of every block by continuation in speed (see the module docstring).
 
     Parameters
     ----------
     basis : ModalBasis
-    index : int
-        Block.
     speeds : ndarray, shape (step,)
         Signed input speeds, rad/s, increasing.
     on_step : callable, optional
-        Called after each speed.
+        Called once per (block, speed).
 
     Returns
     -------
-    dict or None
-        As :func:`~herringbone.analysis.campbell_sweep.block_sweep`; ``None`` when the
-        problem is not Hermitian somewhere (damped, or ``K(W)`` not positive definite).
+    list of dict or None, one per block
+        As :func:`~herringbone.analysis.campbell_sweep.block_sweep`; ``None`` for a block
+        whose problem is not Hermitian somewhere (damped, or ``K(W)`` not positive definite).
     """
-    if basis.damped:
-        return None
-    blk = _Block(basis, index)
-    uppers = [blk.upper(w) for w in speeds]
-    if any(u is False for u in uppers):
-        return None
-    d_a = rest_derivative(basis, index)
-    steps, m = speeds.size, blk.m
-    omega = np.empty((steps, m))
-    rest = np.empty((steps, 2 * m, m), dtype=complex)
-    lam0, rest[0], slope0 = solve_speed(basis, index, speeds[0], True, d_a)
-    omega[0] = lam0.imag
-    if on_step is not None:
-        on_step()
+    count = len(basis.blocks)
+    indices = [] if basis.damped else [
+        i for i in range(count) if _positive_definite(basis, i, speeds)]
+    out = [None] * count
+    if not indices:
+        return out
+    st = _Stack(basis, indices, speeds)
+    nb, n, steps = len(indices), st.size, speeds.size
+    d_a = [rest_derivative(basis, i) for i in indices]
+    omega = np.empty((steps, nb, n))
+    rest = np.empty((steps, nb, 2 * n, n), dtype=complex)
+    slope0 = []
+    for j, i in enumerate(indices):
+        lam, y, sl = solve_speed(basis, i, speeds[0], True, d_a[j])
+        omega[0, j] = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]])
+        rest[0, j] = st.pad(j, y)
+        slope0.append(sl)
+    tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
+    tick()
     for s in range(1, steps):
-        lt = uppers[s]
-        pred = rest[s - 1]
-        f_pred = omega[s - 1] / (2 * np.pi)
+        pred, f_pred = rest[s - 1], omega[s - 1] / (2 * np.pi)
         if s >= 2:
             rho = (speeds[s] - speeds[s - 1]) / (speeds[s - 1] - speeds[s - 2])
-            pred = rest[s - 1] + rho * (rest[s - 1] - rest[s - 2])
+            pred = pred + rho * (rest[s - 1] - rest[s - 2])
             f_pred = f_pred + rho * (omega[s - 1] - omega[s - 2]) / (2 * np.pi)
-        ab = _orthonormal(_real(blk.to_x(pred, lt)))
-        done = _refine(blk, speeds[s], lt, ab, rest[s - 1], f_pred)
-        if done is None:  # no convergence: full solve, assigned as the tracker does
-            lam, y, _ = solve_speed(basis, index, speeds[s], False, d_a)
-            pick = _assign(rest[s - 1], y, lam.imag / (2 * np.pi), f_pred)
-            omega[s], y = lam.imag[pick], y[:, pick]
+        ab = _orthonormal(_real(st.to_x(pred, st.frame(s))))
+        done = _refine(st, s, speeds[s], ab, rest[s - 1], f_pred)
+        if done is None:  # no convergence: full solves, assigned as the tracker does
+            y = np.empty_like(rest[s])
+            for j, i in enumerate(indices):
+                lam, yj, _ = solve_speed(basis, i, speeds[s], False, d_a[j])
+                full = st.pad(j, yj)
+                f_new = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]]) / (2 * np.pi)
+                pick = _assign(rest[s - 1, j], full, f_new, f_pred[j])
+                omega[s, j], y[j] = 2 * np.pi * f_new[pick], full[:, pick]
         else:
-            omega[s], y = done[0], blk.to_rest(done[1], lt)
+            omega[s], y = done[0], st.to_rest(done[1], st.frame(s))
         # Keep the phase of each branch continuous (for the linear predictor).
-        p = np.einsum("im,im->m", rest[s - 1].conj(), y)
+        p = np.sum(rest[s - 1].conj() * y, axis=1, keepdims=True)
         rest[s] = y * np.where(np.abs(p) > 0, p.conj() / np.maximum(np.abs(p), 1e-300), 1.0)
-        if on_step is not None:
-            on_step()
-    slope = _slopes(blk, speeds, omega, rest)
-    slope[0] = slope0
-    macs = np.abs(np.einsum("sim,sim->sm", rest[:-1].conj(), rest[1:])) ** 2
-    min_mac = macs.min(axis=0, initial=1.0)
-    return branch_arrays(basis, index, 1j * omega, slope, rest[0], min_mac)
+        tick()
+    for j, i in enumerate(indices):
+        m = st.sizes[j]
+        y, om = st.unpad(j, rest[:, j]), omega[:, j, :m]
+        slope = _slopes(basis, i, speeds, om, y)
+        slope[0] = slope0[j]
+        macs = np.abs(np.sum(y[:-1].conj() * y[1:], axis=1)) ** 2
+        out[i] = branch_arrays(basis, i, 1j * om, slope, y[0], macs.min(axis=0, initial=1.0))
+    return out
+
+
+def continuation_sweep(basis: ModalBasis, index: int, speeds: np.ndarray, on_step=None):
+    """:func:`continuation_blocks` of block ``index`` alone (dict, or None)."""
+    one = object.__new__(ModalBasis)
+    one.__dict__.update(basis.__dict__)
+    one.__dict__.pop("_structure", None)  # cached per block
+    one.blocks = [basis.blocks[index]]
+    return continuation_blocks(one, speeds, on_step)[0]

@@ -24,31 +24,25 @@ def find_crossings(speed_rpm, frequency_hz, mesh_hz_per_rpm: float, orders) -> l
     """
     out = []
     n = np.asarray(speed_rpm, dtype=float)
+    f = np.asarray(frequency_hz, dtype=float)
     for order in orders:
-        line = order * mesh_hz_per_rpm * n
-        diff = frequency_hz - line[:, None]
-        for b in range(frequency_hz.shape[1]):
-            d = diff[:, b]
-            for s in range(n.size - 1):
-                if d[s] == 0 or d[s] * d[s + 1] < 0:
-                    t = 0.0 if d[s] == 0 else d[s] / (d[s] - d[s + 1])
-                    speed = n[s] + t * (n[s + 1] - n[s])
-                    out.append(
-                        {
-                            "speed_rpm": float(speed),
-                            "frequency_hz": float(order * mesh_hz_per_rpm * speed),
-                            "order": int(order),
-                            "branch": int(b),
-                        }
-                    )
-            if d[-1] == 0 and n.size > 1:
-                speed = n[-1]
-                out.append(
-                    {
-                        "speed_rpm": float(speed),
-                        "frequency_hz": float(order * mesh_hz_per_rpm * speed),
-                        "order": int(order),
-                        "branch": int(b),
-                    }
-                )
+        diff = f - (order * mesh_hz_per_rpm * n)[:, None]
+        d0, d1 = diff[:-1], diff[1:]
+        steps, branches = np.nonzero((d0 == 0) | (d0 * d1 < 0))  # (speed step, branch)
+        a, b = d0[steps, branches], d1[steps, branches]
+        t = np.where(a == 0, 0.0, a / np.where(a == 0, 1.0, a - b))
+        speeds = n[steps] + t * (n[steps + 1] - n[steps])
+        if n.size > 1:  # a branch ending exactly on the line
+            last = np.flatnonzero(diff[-1] == 0)
+            speeds = np.concatenate([speeds, np.full(last.size, n[-1])])
+            branches = np.concatenate([branches, last])
+        out += [
+            {
+                "speed_rpm": float(speed),
+                "frequency_hz": float(order * mesh_hz_per_rpm * float(speed)),
+                "order": int(order),
+                "branch": int(branch),
+            }
+            for speed, branch in zip(speeds, branches, strict=True)
+        ]
     return sorted(out, key=lambda c: (c["speed_rpm"], c["order"], c["branch"]))
