@@ -67,6 +67,8 @@ def study_command(
         # return values; herringbone.cli.main maps it to the exit status.
         raise SystemExit(130) from None
     typer.echo(summary.line(), err=True)
+    if summary.computed:
+        typer.echo(summary.cost_line(), err=True)
     if summary.failed:
         typer.echo(
             f"{summary.failed} cases failed; their errors: herringbone study-report {store}",

@@ -9,6 +9,7 @@ exactly once" checkable.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 import time
@@ -35,7 +36,7 @@ _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 @dataclass(frozen=True)
 class RunSummary:
-    """What one run did."""
+    """What one run did; ``compute_s`` and ``store_s`` as in the run log's end record."""
 
     store: Path
     total: int
@@ -44,15 +45,29 @@ class RunSummary:
     failed: int
     elapsed_s: float
     run_id: str
+    compute_s: float = 0.0
+    store_s: float = 0.0
+
+    @property
+    def cases_per_s(self) -> float:
+        return self.computed / self.elapsed_s if self.elapsed_s > 0 else 0.0
 
     def line(self) -> str:
         rest = self.total - self.already_stored - self.computed
         tail = f", {rest} not run" if rest else ""
-        rate = self.computed / self.elapsed_s if self.elapsed_s > 0 else 0.0
         return (
             f"{self.store}: {self.computed} cases computed ({self.failed} failed), "
             f"{self.already_stored} already stored, {self.total} in the study{tail} "
-            f"[{self.elapsed_s:.1f} s, {rate:.2f} cases/s]"
+            f"[{self.elapsed_s:.1f} s, {self.cases_per_s:.2f} cases/s]"
+        )
+
+    def cost_line(self) -> str:
+        """Per-case cost: wall, the case's own compute, the driver's store write."""
+        n = max(self.computed, 1)
+        return (
+            f"run cost: {self.cases_per_s:.2f} cases/s, {1e3 * self.elapsed_s / n:.1f} ms "
+            f"wall per case (compute {1e3 * self.compute_s / n:.1f} ms per case, summed over "
+            f"workers; store {1e3 * self.store_s / n:.1f} ms per case)"
         )
 
 
@@ -134,10 +149,17 @@ def connect(scheduler):
 
 
 def _dask(tasks: list[CaseTask], client) -> Iterator[xr.Dataset]:
+    """Cases on a Dask cluster: the shared inputs (base gear set, analyses, metrics) are
+    scattered to the workers once, each task sends only its case (``study/worker.py``)."""
     from dask.distributed import as_completed as dask_completed
 
+    from herringbone.study.worker import compute_shared, warm
+
+    client.run(warm)  # imports once per worker, before the first case
+    shared = client.scatter(dataclasses.replace(tasks[0], case=None), broadcast=True)
     keys = [f"herringbone-case-{t.case.id}-{t.run_id}" for t in tasks]
-    futures = client.map(compute_case, tasks, key=keys, pure=False)
+    futures = client.map(compute_shared, [t.case for t in tasks], shared=shared, key=keys,
+                         pure=False)
     by_key = {f.key: t for f, t in zip(futures, tasks, strict=True)}
     try:
         for future in dask_completed(futures):
@@ -148,6 +170,7 @@ def _dask(tasks: list[CaseTask], client) -> Iterator[xr.Dataset]:
     finally:
         for f in futures:
             f.cancel()
+        shared.release()
 
 
 def _infrastructure_failure(task: CaseTask, exc: BaseException) -> xr.Dataset:
@@ -297,20 +320,20 @@ def _run(store: StudyStore, study: Study, cases: list[Case], base: dict, executo
         from herringbone.study.lifeline import sigterm_as_interrupt
 
         with sigterm_as_interrupt():
-            computed, failed = _store_results(results, store, run_id, bar, study.name,
-                                              len(cases), len(done))
-    return RunSummary(
-        store.path, len(cases), len(done), computed, failed, time.perf_counter() - t0, run_id
-    )
+            computed, failed, compute_s, store_s = _store_results(
+                results, store, run_id, bar, study.name, len(cases), len(done))
+    return RunSummary(store.path, len(cases), len(done), computed, failed,
+                      time.perf_counter() - t0, run_id, compute_s, store_s)
 
 
 def _store_results(results, store: StudyStore, run_id: str, progress, name: str, total: int,
-                   done: int) -> tuple[int, int]:
+                   done: int) -> tuple[int, int, float, float]:
     """Write each result as it arrives; log the run's end, also when interrupted.
 
     The end record carries the run's cost: ``elapsed_s`` (wall since the first submission),
     ``compute_s`` (the cases' own ``elapsed_s`` summed; over the workers' wall when
-    parallel), ``store_s`` (wall spent writing cases) and ``cases_per_s``.
+    parallel), ``store_s`` (wall spent writing cases), ``cases_per_s`` and the per-case
+    ``compute_ms_per_case`` / ``store_ms_per_case``.
     """
     computed = failed = 0
     interrupted = False
@@ -348,6 +371,8 @@ def _store_results(results, store: StudyStore, run_id: str, progress, name: str,
                 "compute_s": round(compute_s, 6),
                 "store_s": round(store_s, 6),
                 "cases_per_s": round(computed / elapsed, 6) if elapsed > 0 else 0.0,
+                "compute_ms_per_case": round(1e3 * compute_s / max(computed, 1), 3),
+                "store_ms_per_case": round(1e3 * store_s / max(computed, 1), 3),
             }
         )
-    return computed, failed
+    return computed, failed, compute_s, store_s

@@ -30,3 +30,12 @@ def test_end_record_carries_the_run_cost(tmp_path):
     assert end["compute_s"] + end["store_s"] <= end["elapsed_s"] * (1 + 1e-6) + 2e-6
     assert end["cases_per_s"] == pytest.approx(2 / end["elapsed_s"], rel=1e-4)
     assert "cases/s]" in summary.line()
+    # The per-case cost: the same figures in the summary's line and in the log.
+    assert summary.compute_s == pytest.approx(end["compute_s"], abs=2e-6)
+    assert summary.store_s == pytest.approx(end["store_s"], abs=2e-6)
+    assert end["compute_ms_per_case"] == pytest.approx(1e3 * end["compute_s"] / 2, abs=2e-3)
+    assert end["store_ms_per_case"] == pytest.approx(1e3 * end["store_s"] / 2, abs=2e-3)
+    line = summary.cost_line()
+    assert f"{summary.cases_per_s:.2f} cases/s" in line
+    assert f"compute {1e3 * summary.compute_s / 2:.1f} ms per case" in line
+    assert f"store {1e3 * summary.store_s / 2:.1f} ms per case" in line
