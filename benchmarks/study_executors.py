@@ -1,13 +1,17 @@
-"""Wall time and cases per second of the bundled stagger x phasing study (9 cases of the
-126-DOF example) and of a Monte Carlo study on each executor: serial, local process pool,
-Dask LocalCluster with 1 and with ``--workers`` workers (the Dask scaling line).
+"""Wall time and cases per second of a Monte Carlo study of LTI cases (modes + a 200-point
+forced response of the 126-DOF example, ``--samples`` cases, 300 by default) on each
+executor: local process pool, Dask LocalCluster (processes, one thread and one BLAS thread
+each) with 1 and with ``--workers`` workers (the Dask scaling line), optionally serial and
+the bundled stagger x phasing study (9 cases).
 
-Run: ``python benchmarks/study_executors.py [--workers 2] [--samples 36] [--only-dask]``.
-Prints one line per run (with the run log's compute and store time) and::
+Run: ``python benchmarks/study_executors.py [--workers 2] [--samples 300] [--repeat 2]
+[--only-dask] [--serial] [--stagger]``. Prints one line per run (with the run log's compute
+and store time per case) and::
 
     dask scaling, <label>: <workers> workers / 1 worker = X x (cases per second)
 
-The numbers measured on the development machine are in docs/studies.md.
+from the best run of each. The numbers measured on the development machine are in
+docs/studies.md.
 """
 
 from __future__ import annotations
@@ -47,7 +51,9 @@ def _run(study, out: Path, executor: str, workers: int):
             os.environ[name] = "1"
         with LocalCluster(n_workers=workers, threads_per_worker=1,
                           dashboard_address=None) as cluster, Client(cluster) as client:
-            client.run(lambda: __import__("herringbone.study.compute"))  # warm the workers
+            from herringbone.study.worker import warm
+
+            client.run(warm)  # warm the workers (run_study does it too: then a no-op)
             t0 = time.perf_counter()
             summary = run_study(study, out, executor="dask", scheduler=client)
             wall = time.perf_counter() - t0
@@ -64,29 +70,45 @@ def main() -> None:
 
     parser = argparse.ArgumentParser()
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
-    parser.add_argument("--samples", type=int, default=36, help="Monte Carlo cases")
-    parser.add_argument("--only-dask", action="store_true", help="skip serial and process")
+    parser.add_argument("--samples", type=int, default=300, help="Monte Carlo cases")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each (best counts)")
+    parser.add_argument("--only-dask", action="store_true", help="skip the process pool")
+    parser.add_argument("--serial", action="store_true", help="also run serially")
+    parser.add_argument("--stagger", action="store_true", help="also the 9-case study")
     args = parser.parse_args()
+    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[name] = "1"  # one BLAS thread everywhere (workers inherit it)
     mc = {**MONTE_CARLO, "samples": args.samples}
-    studies = {"stagger_phasing (9)": load_study("example:stagger_phasing"),
-               f"monte carlo ({args.samples})": load_study(mc)}
+    studies = {f"monte carlo ({args.samples})": load_study(mc)}
+    if args.stagger:
+        studies["stagger_phasing (9)"] = load_study("example:stagger_phasing")
     runs = [("dask", 1), ("dask", args.workers)]
     if not args.only_dask:
-        runs = [("serial", 1), ("process", args.workers)] + runs
-    print(f"load average (1, 5, 15 min): {os.getloadavg()}")
+        runs = [("process", args.workers)] + runs
+    if args.serial:
+        runs = [("serial", 1)] + runs
+    print(f"load average (1, 5, 15 min): {os.getloadavg()}, {os.cpu_count()} CPUs")
     with tempfile.TemporaryDirectory() as tmp:
         for label, study in studies.items():
             rate = {}
             for executor, workers in runs:
-                out = Path(tmp) / f"{study.name}-{executor}-{workers}"
-                wall, summary, end = _run(study, out, executor, workers)
-                rate[(executor, workers)] = summary.computed / wall
-                print(f"{label:22s} {executor:8s} workers={workers}: {wall:6.2f} s "
-                      f"({summary.computed / wall:.2f} cases/s, {summary.failed} failed; "
-                      f"compute {end['compute_s']:.2f} s, store {end['store_s']:.2f} s)")
+                for k in range(args.repeat):
+                    out = Path(tmp) / f"{study.name}-{executor}-{workers}-{k}"
+                    wall, summary, end = _run(study, out, executor, workers)
+                    r = summary.computed / wall
+                    rate[(executor, workers)] = max(rate.get((executor, workers), 0.0), r)
+                    n = max(summary.computed, 1)
+                    print(f"{label:22s} {executor:8s} workers={workers}: {wall:6.2f} s "
+                          f"({r:.2f} cases/s, {summary.failed} failed; per case: compute "
+                          f"{1e3 * end['compute_s'] / n:.0f} ms, store "
+                          f"{1e3 * end['store_s'] / n:.1f} ms; load {os.getloadavg()[0]:.1f})",
+                          flush=True)
             ratio = rate[("dask", args.workers)] / rate[("dask", 1)]
             print(f"dask scaling, {label}: {args.workers} workers / 1 worker = {ratio:.2f} x "
                   "(cases per second)")
+            if ("process", args.workers) in rate:
+                print(f"process pool ({args.workers}) / dask ({args.workers}): "
+                      f"{rate[('process', args.workers)] / rate[('dask', args.workers)]:.2f} x")
 
 
 if __name__ == "__main__":

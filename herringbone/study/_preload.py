@@ -11,6 +11,7 @@ import xarray
 import herringbone.analysis.response  # noqa: F401
 import herringbone.api  # noqa: F401
 import herringbone.study.compute  # noqa: F401
+import herringbone.study.worker  # noqa: F401
 from herringbone.study.lifeline import die_with_parent
 from herringbone.units import registry
 

@@ -14,7 +14,9 @@ so stores written before keep loading.
 
 from __future__ import annotations
 
+import io
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -62,6 +64,52 @@ def write_case_file(ds: xr.Dataset, path: str | Path, flag: str = "case") -> str
         path.unlink(missing_ok=True)
     save_dataset(ds, path, flag)
     return "h5netcdf"
+
+
+@dataclass(frozen=True, eq=False)
+class EncodedCase:
+    """A case result encoded where it was computed (a worker), so that the driver, the one
+    writer of the store, only writes bytes.
+
+    Attributes
+    ----------
+    attrs : dict
+        The case dataset's attrs (case, status, elapsed_s ...).
+    data : bytes or None
+        The netCDF-3 file, byte for byte what :func:`write_case_file` writes; None when
+        netCDF-3 cannot hold the case exactly.
+    dataset : xarray.Dataset or None
+        The case itself when ``data`` is None (written as netCDF-4 by the driver).
+    """
+
+    attrs: dict
+    data: bytes | None
+    dataset: xr.Dataset | None = None
+
+
+def encode_case(ds: xr.Dataset) -> EncodedCase:
+    """The netCDF-3 file of ``ds`` in memory, checked exact as :func:`write_case_file` does."""
+    parts = split_complex(ds)
+    if _netcdf3_candidate(parts):
+        try:
+            data = bytes(parts.to_netcdf(engine="scipy"))
+            with xr.open_dataset(io.BytesIO(data), engine="scipy") as back:
+                if join_complex(back.load()).identical(ds):
+                    return EncodedCase(dict(ds.attrs), data)
+        except Exception:  # noqa: BLE001 - whatever netCDF-3 cannot hold goes as a dataset
+            pass
+    return EncodedCase(dict(ds.attrs), None, ds)
+
+
+def write_encoded(case: EncodedCase, path: str | Path, flag: str = "case") -> str:
+    """Write an :class:`EncodedCase` to ``path``, flushed to disk (fsync); the engine used."""
+    if case.data is None:
+        return write_case_file(case.dataset, path, flag)
+    with open(path, "wb") as fh:
+        fh.write(case.data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    return "scipy"
 
 
 def read_case_file(path: str | Path) -> xr.Dataset:

@@ -23,10 +23,12 @@ from pathlib import Path
 import xarray as xr
 
 from herringbone.errors import ConfigError, HerringboneError
+from herringbone.study.case_io import EncodedCase
 from herringbone.study.cases import Case, expand_cases
 from herringbone.study.compute import CaseTask, compute_case
 from herringbone.study.schema import Study
 from herringbone.study.store import StudyStore, study_hash
+from herringbone.study.worker import compute_encoded
 
 EXECUTORS = ("serial", "process", "dask")
 # Each worker process runs single-threaded BLAS: cases are the unit of parallelism, and
@@ -76,7 +78,7 @@ def _serial(tasks: list[CaseTask]) -> Iterator[xr.Dataset]:
         yield compute_case(task)
 
 
-def _process_pool(tasks: list[CaseTask], workers: int) -> Iterator[xr.Dataset]:
+def _process_pool(tasks: list[CaseTask], workers: int) -> Iterator[EncodedCase]:
     import multiprocessing
     from concurrent.futures.process import BrokenProcessPool
 
@@ -104,7 +106,7 @@ def _process_pool(tasks: list[CaseTask], workers: int) -> Iterator[xr.Dataset]:
     )
     finished = False
     try:
-        futures = [pool.submit(compute_case, t) for t in tasks]
+        futures = [pool.submit(compute_encoded, t) for t in tasks]
         for future in as_completed(futures):
             try:
                 yield future.result()
@@ -148,7 +150,7 @@ def connect(scheduler):
         ) from None
 
 
-def _dask(tasks: list[CaseTask], client) -> Iterator[xr.Dataset]:
+def _dask(tasks: list[CaseTask], client) -> Iterator[EncodedCase | xr.Dataset]:
     """Cases on a Dask cluster: the shared inputs (base gear set, analyses, metrics) are
     scattered to the workers once, each task sends only its case (``study/worker.py``)."""
     from dask.distributed import as_completed as dask_completed

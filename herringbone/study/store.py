@@ -30,7 +30,12 @@ import numpy as np
 import xarray as xr
 
 from herringbone.errors import ConfigError
-from herringbone.study.case_io import read_case_file, write_case_file
+from herringbone.study.case_io import (
+    EncodedCase,
+    read_case_file,
+    write_case_file,
+    write_encoded,
+)
 from herringbone.study.cases import Case, coordinate_units
 from herringbone.study.metrics import METRICS, better
 from herringbone.study.schema import Study
@@ -246,8 +251,11 @@ class StudyStore:
             int(p.name[5:11]) for p in self.cases_dir.glob("case-*.nc") if len(p.name) == 14
         }
 
-    def write_case(self, ds: xr.Dataset) -> Path:
+    def write_case(self, ds: xr.Dataset | EncodedCase) -> Path:
         """Store one finished case atomically, then append its index line.
+
+        ``ds`` may come encoded by the worker (:class:`~herringbone.study.case_io.EncodedCase`):
+        then only its bytes are written here.
 
         A Ctrl-C arriving meanwhile is held until both are written (a half-written HDF5
         file would otherwise be closed from a finaliser, and the case lost).
@@ -255,8 +263,9 @@ class StudyStore:
         case_id = int(ds.attrs["case"])
         path = self.case_path(case_id)
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+        write = write_encoded if isinstance(ds, EncodedCase) else write_case_file
         with interrupts_deferred():
-            write_case_file(ds, tmp, f"case {case_id}")  # flushed to disk either way
+            write(ds, tmp, f"case {case_id}")  # flushed to disk either way
             checksum = file_sha256(tmp)
             os.replace(tmp, path)
             _append_line(self.index_path, {**_index_record(ds), "sha256": checksum})

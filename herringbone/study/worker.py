@@ -1,4 +1,9 @@
-"""What a Dask worker runs: one case against the study's shared inputs, and a warm start.
+"""What a worker runs: one case, encoded for the store; Dask: against shared inputs; warm start.
+
+A worker (process pool or Dask) also encodes its result as the case file's bytes
+(:func:`~herringbone.study.case_io.encode_case`: netCDF-3, checked exact), so the driver, the
+store's only writer, spends a few milliseconds per case writing bytes instead of encoding
+and checking each file itself, which capped the cases per second of any number of workers.
 
 The base gear set, analyses and metrics are the same for every case of a run, so the Dask
 executor sends them once (``client.scatter(..., broadcast=True)``: one copy per worker) and
@@ -15,14 +20,20 @@ import dataclasses
 
 import xarray as xr
 
+from herringbone.study.case_io import EncodedCase, encode_case
 from herringbone.study.cases import Case
 from herringbone.study.compute import CaseTask, compute_case
 
 
-def compute_shared(case: Case, shared: CaseTask) -> xr.Dataset:
-    """:func:`~herringbone.study.compute.compute_case` of ``case`` with the rest of
-    ``shared`` (a task whose ``case`` is unused)."""
-    return compute_case(dataclasses.replace(shared, case=case))
+def compute_encoded(task: CaseTask) -> EncodedCase:
+    """:func:`~herringbone.study.compute.compute_case`, encoded for the store."""
+    return encode_case(compute_case(task))
+
+
+def compute_shared(case: Case, shared: CaseTask) -> EncodedCase:
+    """:func:`compute_encoded` of ``case`` with the rest of ``shared`` (a task whose ``case``
+    is unused)."""
+    return compute_encoded(dataclasses.replace(shared, case=case))
 
 
 def warm() -> bool:

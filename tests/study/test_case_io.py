@@ -87,3 +87,24 @@ def test_generated_cases_round_trip_exactly(tmp_path_factory, values, text, scal
     path = tmp_path_factory.mktemp("gen") / "case.nc"
     write_case_file(ds, path)
     xr.testing.assert_identical(read_case_file(path), ds)
+
+
+def test_worker_encoding_is_the_file_the_driver_would_write(tmp_path):
+    """encode_case (in a worker) gives byte for byte the netCDF-3 file of write_case_file; a
+    case netCDF-3 cannot hold travels as the dataset and is written as netCDF-4."""
+    from herringbone.study.case_io import encode_case, write_encoded
+
+    ds = _case()
+    write_case_file(ds, tmp_path / "driver.nc")
+    encoded = encode_case(ds)
+    assert encoded.data is not None and encoded.dataset is None
+    assert encoded.attrs == ds.attrs
+    assert encoded.data == (tmp_path / "driver.nc").read_bytes()
+    assert write_encoded(encoded, tmp_path / "worker.nc") == "scipy"
+    assert read_case_file(tmp_path / "worker.nc").identical(ds)
+    ints = _case(count=("mode", np.array([1, 2, 3])))
+    encoded = encode_case(ints)
+    assert encoded.data is None and encoded.dataset is ints
+    assert write_encoded(encoded, tmp_path / "ints.nc") == "h5netcdf"
+    assert _magic(tmp_path / "ints.nc") == HDF5_MAGIC
+    assert read_case_file(tmp_path / "ints.nc").identical(ints)
