@@ -53,8 +53,12 @@ def bench(name: str, repeat: int) -> None:
             w = n * 2 * np.pi / 60
             scipy.linalg.eigvals(state_matrix(model.M, model.K_speed(w), w * g1))
 
+    scale = speeds.size / speeds[::20].size
     with threadpool_limits(limits=1, user_api="blas"):
-        full = min(_best(full_state, max(1, repeat // 2))) * speeds.size / speeds[::20].size
+        full = min(_best(full_state, max(1, repeat // 2))) * scale
+        # Under a fluctuating load: pairs run back to back, the median of their ratios.
+        pairs = [_best(full_state, 1)[0] * scale / _best(
+            lambda: campbell(model, speeds, modal=modal), 1)[0] for _ in range(repeat)]
     print(f"== {name}: DOF {model.dofs.size}, state {2 * model.dofs.size}, branches "
           f"{result.frequency_hz.shape[1]}, blocks {result.dataset.attrs['blocks']}")
     print(f"build + real modes: {t1 - t0:.2f} s")
@@ -66,6 +70,8 @@ def bench(name: str, repeat: int) -> None:
     print(f"full state-space eigenvalues only, extrapolated to 201 speeds: {full:.2f} s")
     print(f"speed-up full state-space / continuation (best wall): {full / min(runs):.1f} x; "
           f"method='full' / continuation: {min(runs_full) / min(runs):.1f} x")
+    print(f"speed-up full state-space / continuation, back-to-back pairs: median "
+          f"{np.median(pairs):.1f} x (range {min(pairs):.1f}-{max(pairs):.1f}, {repeat} pairs)")
     print(f"max percentage change 0-20,000 rpm: {result.max_percentage_change():.3f} %")
 
 
