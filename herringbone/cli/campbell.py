@@ -36,6 +36,10 @@ def campbell_command(
         False, "--all-crossings",
         help="Table: every crossing, not only those the selection rules say are excited",
     ),
+    method: str = typer.Option(
+        "continuation", "--method",
+        help="continuation (in speed, default) or full (every speed solved, then tracked)",
+    ),
 ) -> None:
     """Gyroscopic natural frequencies against input speed, tracked, with mesh-order crossings.
 
@@ -48,12 +52,15 @@ def campbell_command(
     "direction": [..], "crossings": [{"speed_rpm", "frequency_hz", "order", "branch",
     "excitable"}], ...}.
     """
-    from herringbone.analysis.campbell import campbell
+    from herringbone.analysis.campbell import METHODS, campbell
     from herringbone.api import build_model, load_gear_set
     from herringbone.errors import ConfigError
     from herringbone.limits import MAX_CAMPBELL_SPEEDS, MAX_HARMONIC, MAX_SPEED_RPM
 
     check_outputs(fmt, out, plot)
+    if method not in METHODS:
+        raise ConfigError("--method", f"unknown method {method!r}; choose one of "
+                          f"{', '.join(METHODS)}")
     speeds = parse_range(speed_rpm, "--speed-rpm", MAX_CAMPBELL_SPEEDS, MAX_SPEED_RPM)
     try:
         order_list = tuple(int(o) for o in orders.split(",") if o.strip())
@@ -72,9 +79,8 @@ def campbell_command(
         top_mesh = model.kinematics.mesh / 60.0 * float(speeds.max())
         limit = max_frequency or (max(order_list) * top_mesh if top_mesh > 0 else None)
     with progress_callback("campbell") as progress:
-        result = campbell(
-            model, speeds, max_frequency_hz=limit, orders=order_list, progress=progress
-        )
+        result = campbell(model, speeds, max_frequency_hz=limit, orders=order_list,
+                          progress=progress, method=method)
     write_result(result, fmt, out, result.table(all_crossings=all_crossings), result.to_json())
     if plot is not None:
         save_figure(result.plot(max_frequency_hz=limit), plot)

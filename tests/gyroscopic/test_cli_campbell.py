@@ -55,3 +55,19 @@ def test_campbell_user_errors(capsys):
     assert main(["campbell", "example:sondkar2012", "--speed-rpm", "0:10:2", "--orders",
                  "x"]) == 2
     assert "--orders" in capsys.readouterr().err
+
+
+def test_campbell_method_flag(capsys):
+    """--method full (per-speed solve + tracking) gives the default continuation's branches."""
+    base = ["campbell", "example:sondkar2012", "--speed-rpm", "0:20000:5", "--format", "json",
+            "--max-frequency", "3000"]
+    assert main(base) == 0
+    cont = json.loads(capsys.readouterr().out)
+    assert main([*base, "--method", "full"]) == 0
+    full = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(np.sort(cont["frequency_hz"], axis=1),
+                               np.sort(full["frequency_hz"], axis=1), rtol=1e-10)
+    assert cont["direction"] == full["direction"] and cont["family"] == full["family"]
+    assert main([*base, "--method", "fast"]) == 2
+    err = capsys.readouterr().err
+    assert "--method" in err and len(err.strip().splitlines()) == 1
