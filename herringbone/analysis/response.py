@@ -31,7 +31,7 @@ from herringbone.analysis.modal import modes_of
 from herringbone.errors import ArrangementNote, ConfigError
 from herringbone.geometry import sun_ring_phase
 from herringbone.model.assembly import Model
-from herringbone.model.element_forces import ELEMENT_CATEGORIES, split_element_forces
+from herringbone.model.element_forces import ELEMENT_CATEGORIES
 from herringbone.model.loads import dynamic_factor_load
 from herringbone.results.metadata import run_metadata
 from herringbone.results.peaks import set_peaks
@@ -245,7 +245,8 @@ def forced_response(
     ResponseResult
         Dataset with dims (mesh_frequency, harmonic, mesh): ``mesh_force``,
         ``mesh_deflection`` (complex harmonics), ``force_max``, ``force_rms``,
-        ``dynamic_factor``, ``dte_max`` and ``<element>_force_max``.
+        ``dynamic_factor``, ``dte_max`` and ``element_force`` (mesh_frequency, element,
+        component) with its static and peak loads (:mod:`herringbone.results.element_force`).
 
     Examples
     --------
@@ -281,6 +282,17 @@ def forced_response(
     return ResponseResult(ds)
 
 
+def _with_element_forces(ds, model, springs, extra, harmonics):
+    """``ds`` with ``element_force`` (dynamic), ``element_force_static`` and the exact peak."""
+    from herringbone.analysis.element_loads import periodic_element_forces, static_element_forces
+    from herringbone.model.element_layout import element_layout
+    from herringbone.results.element_force import add_element_forces
+
+    static = static_element_forces(model, model.element_operator(springs))
+    dynamic, peak = periodic_element_forces(extra, harmonics, static)
+    return add_element_forces(ds, element_layout(model, springs), dynamic, static, peak)
+
+
 def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, stagger, analysis,
                   modes=None, attrs=None, variables=None):
     """The response dataset of a linear sweep: mesh and element forces, attributes, peaks.
@@ -306,7 +318,6 @@ def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, st
         mesh_force=model.meshes.stiffness * deflection,
         mesh_deflection=deflection,
         static_load=dynamic_factor_load(model.gear_set, model.geometry),
-        element_forces=split_element_forces(springs, extra) if springs else None,
         mesh_stiffness=model.meshes.stiffness,
         attrs={
             "analysis": analysis,
@@ -329,6 +340,8 @@ def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, st
             **(attrs or {}),
         },
     )
+    if springs:
+        ds = _with_element_forces(ds, model, springs, extra, te.harmonics)
     for name, value in (variables or {}).items():
         ds[name] = value
     if modes is not None:

@@ -16,6 +16,8 @@ from herringbone.cli.common import (
     progress_callback,
     save_figure,
 )
+from herringbone.cli.element_forces import HELP as ELEMENT_HELP
+from herringbone.cli.element_forces import write_element_forces
 from herringbone.errors import ConfigError
 from herringbone.results.base import strict_json
 
@@ -55,6 +57,7 @@ def ntv_command(
         None, "--time-history",
         help="Also solve at FREQ_HZ and give its time history (json; figure PLOT_time)",
     ),
+    element_forces: bool = typer.Option(False, "--element-forces", help=ELEMENT_HELP),
 ) -> None:
     """Steady-state dynamic mesh forces with time-varying stiffness and tooth separation."""
     from herringbone.analysis.ntv import MESH_MODELS, METHODS, ntv_response
@@ -86,7 +89,9 @@ def ntv_command(
         result = ntv_response(model, freqs, progress=progress, regime_check=regime_check,
                               regime_periods=regime_periods, **options)
     single = ntv_response(model, [time_history], **options) if time_history else None
-    if fmt is Format.table:
+    if element_forces:
+        write_element_forces(result, fmt, out)
+    elif fmt is Format.table:
         emit(result.table() + "\n", out)
     elif fmt is Format.json:
         data = result.to_json_dict()

@@ -20,6 +20,8 @@ from herringbone.cli.common import (
     save_figure,
     write_result,
 )
+from herringbone.cli.element_forces import HELP as ELEMENT_HELP
+from herringbone.cli.element_forces import write_element_forces
 from herringbone.errors import ConfigError
 from herringbone.results.base import strict_json
 
@@ -65,6 +67,7 @@ def response_command(
     gyroscopic: bool = typer.Option(
         False, "--gyroscopic", help="Include gyroscopic effects at the operating speed"
     ),
+    element_forces: bool = typer.Option(False, "--element-forces", help=ELEMENT_HELP),
 ) -> None:
     """Steady-state dynamic mesh forces and dynamic factors over a mesh-frequency sweep."""
     from herringbone.analysis.response import METHODS, forced_response
@@ -84,7 +87,10 @@ def response_command(
             result = _gyroscopic(model, f, method, st, progress)
     else:
         result = forced_response(model, f, method=method, stagger=st)
-    write_result(result, fmt, out, result.table(), strict_json(json_dict(result)))
+    if element_forces:
+        write_element_forces(result, fmt, out)
+    else:
+        write_result(result, fmt, out, result.table(), strict_json(json_dict(result)))
     if plot is not None:
         from herringbone.plot.response import plot_response
 

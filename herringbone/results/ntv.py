@@ -9,9 +9,10 @@ harmonic, mesh) the dataset holds
 * ``spectrum`` (mesh_frequency, order, mesh): ``|F_l|`` by mesh order, order 0 = mean, N;
 * ``mesh_force_time`` (mesh_frequency, cycle, mesh): total mesh force over one mesh period
   (``cycle`` in [0, 1)), N;
-* ``<element>_force_max`` (mesh_frequency, ``<element>_component``): planet-bearing and
-  support dynamic forces ``max_t |g - mean g|`` of ``g = diag(k) B q(t)``, N, as in the LTI
-  response (same variable names);
+* ``element_force`` (mesh_frequency, element, component): planet-bearing and support
+  dynamic forces ``max_t |g - mean g|`` of ``g = diag(k) B q(t)``, as in the LTI response
+  (same layout, :mod:`herringbone.results.element_force`), with ``element_force_static``
+  (the static solution at mean stiffness) and ``element_force_peak`` (their sum, a bound);
 * ``fallback`` (mesh_frequency,) bool: harmonic balance failed, BDF used;
 * ``converged`` (mesh_frequency,) bool: the solver met its criterion;
 * per point (mesh_frequency,): ``checked``, ``harmonics``, ``harmonic_change``,
@@ -31,7 +32,6 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from herringbone.model.element_forces import split_element_forces
 from herringbone.results.labels import mesh_for
 from herringbone.results.response import ResponseResult, response_dataset
 
@@ -216,9 +216,11 @@ def ntv_dataset(model, f, arrays: dict, static_load: float, springs=(), *, fallb
     ds["mesh_force_mean"] = (dims, arrays["mesh_force_mean"], {"units": "N"})
     if springs:
         # Dynamic element forces, max_t |g - mean g| per component (LTI: max_t |g_dyn|).
-        for name, values in split_element_forces(springs, arrays["element_max"]).items():
-            ds[f"{name}_force_max"] = (("mesh_frequency", f"{name}_component"), values,
-                                       {"units": "N"})
+        from herringbone.model.element_layout import element_layout
+        from herringbone.results.element_force import PEAK_BOUND, add_element_forces
+
+        ds = add_element_forces(ds, element_layout(model, springs), arrays["element_max"],
+                                arrays.get("element_static"), peak_rule=PEAK_BOUND)
     ds = ds.assign_coords(order=np.arange(n + 1), cycle=np.arange(n_history) / n_history)
     ds["spectrum"] = (("mesh_frequency", "order", "mesh"), np.abs(spectra),
                       {"units": "N", "long_name": "mesh force amplitude by mesh order"})

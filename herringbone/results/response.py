@@ -139,7 +139,6 @@ def response_dataset(
     mesh_force: np.ndarray,
     mesh_deflection: np.ndarray,
     static_load: float,
-    element_forces: dict[str, np.ndarray] | None = None,
     attrs: dict | None = None,
     mesh_stiffness: np.ndarray | None = None,
 ) -> xr.Dataset:
@@ -155,9 +154,6 @@ def response_dataset(
         Dynamic transmission error (mesh deflection ``p = V q - e``) harmonics, m.
     static_load : float
         Mean normal load of one mesh ``W``, N.
-    element_forces : dict, optional
-        Name (``planet1.L.bearing.translational``, ``sun.support.translational`` ...) to
-        complex force harmonics of shape (mesh_frequency, harmonic, component).
     mesh_stiffness : ndarray, shape (mesh,), optional
         Given (linear time-invariant paths, where ``mesh_force = k_j * mesh_deflection``
         with constant ``k_j > 0``): ``dte_max`` is ``force_max / k_j``, exact because
@@ -189,16 +185,6 @@ def response_dataset(
         "planet": ("mesh", meshes.planet.astype(int)),
         "side": ("mesh", meshes.side.astype(str)),
     }
-    if element_forces:
-        # One call for all elements: the periodic maximum is per component anyway.
-        stacked = np.concatenate(list(element_forces.values()), axis=-1)
-        extremes = periodic_extremes(stacked, harmonics, axis=1)
-        start = 0
-        for name, forces in element_forces.items():
-            stop = start + forces.shape[-1]
-            data[f"{name}_force_max"] = (("mesh_frequency", f"{name}_component"),
-                                         extremes[:, start:stop])
-            start = stop
     ds = xr.Dataset(data, coords=coords)
     ds["mesh_frequency"].attrs["units"] = "Hz"
     ds["force_max"].attrs.update(units="N", long_name="maximum dynamic mesh force over a period")
@@ -290,6 +276,32 @@ class ResponseResult(DatasetResult):
                     f"{' '.join(p['meshes'])}"
                 )
         return "\n".join(lines) + "\n"
+
+    def element_forces_table(self) -> str:
+        """Static, dynamic and peak planet-bearing and support loads per element and component
+        (:mod:`herringbone.results.element_force`)."""
+        from herringbone.results.element_force import element_force_table
+
+        return element_force_table(self._with_elements())
+
+    def element_forces_csv(self) -> str:
+        """One row per (mesh frequency, element, component): static, dynamic, peak."""
+        from herringbone.results.element_force import element_force_csv
+
+        return element_force_csv(self._with_elements())
+
+    def element_forces_json_dict(self) -> dict:
+        """``metadata``, ``mesh_frequency_hz`` and one ``rows`` entry per element component."""
+        from herringbone.results.element_force import element_force_json
+
+        return element_force_json(self._with_elements())
+
+    def _with_elements(self):
+        if "element_force" not in self.dataset:
+            from herringbone.errors import ConfigError
+
+            raise ConfigError("--element-forces", "this result holds no element forces")
+        return self.dataset
 
     def plot(self, title: str | None = None):
         """Figure of force and dynamic factor against mesh frequency (see plot module)."""

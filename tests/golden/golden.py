@@ -51,8 +51,10 @@ COMMANDS: dict[str, list[str]] = {
 
 
 def _element_forces(ds) -> dict:
-    return {name: ds[name].values.tolist() for name in sorted(ds.data_vars)
-            if str(name).endswith("_force_max") and name != "force_max"}
+    # Under the former per-spring names (``element_force`` holds the same numbers).
+    from herringbone.results.element_force import legacy_element_forces
+
+    return {name: values.tolist() for name, values in sorted(legacy_element_forces(ds).items())}
 
 
 def _api_response_elements():

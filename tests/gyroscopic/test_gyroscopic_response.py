@@ -37,10 +37,10 @@ def test_modal_summation_equals_direct_solve(gyro_modal, sondkar_model, sondkar_
     # Element forces, on the scale of the largest of them and of the mesh forces: those zero
     # by symmetry (e.g. sun axial, stagger 0) are round-off (~1e-12 of that scale) in both.
     floor = np.abs(b["force_max"].values).max()
-    for name in a.data_vars:
-        if name.endswith("_force_max"):
-            scale = max(np.abs(b[name].values).max(), floor)
-            assert np.abs(a[name].values - b[name].values).max() < 1e-8 * scale, name
+    x, y = a["element_force"].values, b["element_force"].values  # (freq, element, component)
+    scale = np.maximum(np.nan_to_num(np.abs(y)).max(axis=0), floor)
+    assert (np.isfinite(x) == np.isfinite(y)).all()
+    assert np.nanmax(np.abs(x - y) / scale) < 1e-8
 
 
 @pytest.mark.parametrize("method", ["modal", "direct"])

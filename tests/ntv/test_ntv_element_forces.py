@@ -1,4 +1,4 @@
-"""Planet-bearing and support dynamic forces of the NTV solvers (``<element>_force_max``).
+"""Planet-bearing and support dynamic forces of the NTV solvers (``element_force``).
 
 Model I without gyroscopics is the LTI model, so its element forces must equal the LTI
 forced response's (harmonic balance recovers ``q_l = H V^T N_l`` from the mesh-space
@@ -21,11 +21,13 @@ FLOOR = 1e-6
 
 
 def _element_names(ds):
-    return sorted(v for v in ds.data_vars if v.endswith("_force_max") and v != "force_max")
+    return [str(e) for e in ds["element"].values]
 
 
 def _stacked(ds, names):
-    return np.concatenate([ds[n].values for n in names], axis=1)  # (freq, component)
+    """(freq, element component) of the components that have a spring."""
+    values = ds["element_force"].sel(element=names).values
+    return values.reshape(values.shape[0], -1)[:, np.isfinite(values[0].ravel())]
 
 
 def test_constant_stiffness_element_forces_equal_lti(sondkar_model, sondkar_modes):
@@ -35,12 +37,18 @@ def test_constant_stiffness_element_forces_equal_lti(sondkar_model, sondkar_mode
     names = _element_names(lti)
     assert names and names == _element_names(ntv)
     assert any("bearing" in n for n in names) and any("support" in n for n in names)
+    assert ntv["element_force"].dims == lti["element_force"].dims
     largest = _stacked(lti, names).max(axis=1, keepdims=True)
     for name in names:
-        a, b = ntv[name].values, lti[name].values
-        assert ntv[name].dims == lti[name].dims
+        a = _stacked(ntv, [name])
+        b = _stacked(lti, [name])
         scale = np.maximum(b.max(axis=1, keepdims=True), FLOOR * largest)
         assert (np.abs(a - b) <= 1e-3 * scale).all(), name
+    # Both static solutions are the deflated-stiffness one under the same torque.
+    s_ntv, s_lti = (d["element_force_static"].values for d in (ntv, lti))
+    present = np.isfinite(s_lti)
+    assert (np.isfinite(s_ntv) == present).all()
+    assert np.abs(s_ntv - s_lti)[present].max() <= 1e-9 * np.abs(s_lti[present]).max()
 
 
 @pytest.mark.parametrize(("freqs", "torque"), [

@@ -37,11 +37,10 @@ def test_modal_equals_direct_proportional(sondkar_model, sondkar_modes, stagger)
     assert _agree(modal["mesh_deflection"].values, direct["mesh_deflection"].values).max() < RTOL
     # Element forces, against the largest element force (components that vanish by
     # symmetry are round-off of that size in both methods).
-    names = [n for n in modal.data_vars if n.endswith("_force_max")]
-    assert names
-    scale = max(float(direct[n].values.max()) for n in names)
-    for name in names:
-        assert np.abs(modal[name].values - direct[name].values).max() <= RTOL * scale, name
+    a, b = modal["element_force"].values, direct["element_force"].values
+    assert np.isfinite(b).any() and (np.isfinite(a) == np.isfinite(b)).all()
+    scale = np.nanmax(b)
+    assert np.nanmax(np.abs(a - b)) <= RTOL * scale
 
 
 def test_modal_equals_direct_modal_damping():

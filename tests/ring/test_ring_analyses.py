@@ -23,7 +23,10 @@ def test_modal_summation_equals_direct_solve(elastic_model, elastic_modes):
     a, b = modal.dataset["force_max"].values, direct.dataset["force_max"].values
     assert np.abs(a - b).max() < 1e-7 * np.abs(b).max()
     # The ring's supports report dynamic forces like any other support.
-    assert "ring.support.translational_force_max" in direct.dataset
+    ds = direct.dataset
+    ring = [str(e) for e in ds["element"].values if str(e).startswith("support ring s")]
+    assert len(ring) == elastic_model.gear_set.ring.elastic.supports.count
+    assert (ds["element_force"].sel(element=ring, component="F_1").values > 0).all()
 
 
 def test_ntv_model_i_equals_lti(elastic_model):

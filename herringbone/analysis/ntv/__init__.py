@@ -170,7 +170,7 @@ def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
 
     system = ntv_system(model, mesh_model, torque=torque, stagger=stagger,
                         gyroscopic=gyroscopic)
-    # Planet-bearing and support springs, as in the LTI response (``<element>_force_max``).
+    # Planet-bearing and support springs, as in the LTI response (``element_force``).
     springs = model.element_springs()
     rows = model.element_operator(springs) if springs else None
     fallback = np.zeros(f.size, dtype=bool)
@@ -276,6 +276,8 @@ def _dataset(system: NtvSystem, f, states: list[PeriodicState], method, fallback
         "mesh_force_mean": stack([s.mean_force for s in states]),
         "mesh_force_time": stack([s.history() for s in states]),
         "element_max": stack([s.element_max for s in states]) if springs else None,
+        # The static element loads of the NTV's own static solution (mean stiffness).
+        "element_static": model.element_operator(springs) @ system.static_q if springs else None,
     }
     load = float(np.mean(system.static_load))
     # K_D divides by the normal load or, by `conventions`, the transverse one (Eq. 2.31).
