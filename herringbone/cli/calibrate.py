@@ -16,6 +16,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 
 @app.command("calibrate")
@@ -72,7 +73,10 @@ def calibrate_command(
     with progress_callback("calibration passes") as progress:
         result = calibrate(gear_set, data, bounds, uncertainty_percent=uncertainty_percent,
                            progress=progress)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        gear_set, analysis="calibration to measured natural frequencies",
+        method="bounded least squares", speed="at rest (no gyroscopic terms)",
+        damping="undamped"))
     if write_config is not None:
         source = config if config.startswith("example:") else str(Path(config).resolve())
         emit(result.toml(source), write_config, "--write-config")

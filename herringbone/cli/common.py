@@ -121,12 +121,18 @@ def emit(text: str, out: Path | None, option: str = "--out") -> None:
         write_text_atomic(out, text, option)
 
 
-def write_result(result, fmt: Format, out: Path | None, table: str, json_text: str) -> None:
+def write_result(result, fmt: Format, out: Path | None, table: str, json_text: str,
+                 metadata: dict | None = None) -> None:
     """Write a results object as the table or JSON text given, CSV, or netCDF (``out``).
 
     Every results object answers ``to_csv()`` and ``save(path)``; the table and JSON texts
-    are the command's own. JSON is strict (no NaN or infinity).
+    are the command's own. JSON is strict (no NaN or infinity). ``metadata``
+    (:func:`herringbone.results.metadata.run_metadata`) is added where the result lacks it:
+    to the dataset's attributes (netCDF global attributes) and as the JSON ``"metadata"``.
     """
+    if metadata:
+        result = _with_metadata(result, metadata)
+        json_text = json_with_metadata(json_text, metadata)
     if fmt is Format.table:
         emit(table, out)
     elif fmt is Format.json:
@@ -136,6 +142,47 @@ def write_result(result, fmt: Format, out: Path | None, table: str, json_text: s
     else:
         require_out_for_netcdf(fmt, out)
         result.save(out)
+
+
+def json_with_metadata(json_text: str, metadata: dict) -> str:
+    """``json_text`` (an object) with ``"metadata"`` first, unless it has one already."""
+    import json
+
+    doc = json.loads(json_text)
+    if not isinstance(doc, dict) or "metadata" in doc:
+        return json_text
+    return json.dumps({"metadata": metadata, **doc}, indent=1)
+
+
+def _with_metadata(result, metadata: dict):
+    """``result`` whose dataset (attribute, or method building it) carries ``metadata``."""
+    import xarray as xr
+
+    dataset = getattr(result, "dataset", None)
+    if isinstance(dataset, xr.Dataset):
+        for key, value in metadata.items():
+            dataset.attrs.setdefault(key, value)
+        return result
+    if callable(dataset):  # results that build their dataset on demand (calibration)
+        return _SavedWith(result, metadata)
+    return result
+
+
+class _SavedWith:
+    """A result whose ``save`` writes its dataset with ``metadata`` attributes added."""
+
+    def __init__(self, result, metadata: dict):
+        self._result, self._metadata = result, metadata
+
+    def __getattr__(self, name):
+        return getattr(self._result, name)
+
+    def save(self, path):
+        from herringbone.results.io import save_dataset
+
+        ds = self._result.dataset()
+        return save_dataset(ds.assign_attrs(
+            {k: v for k, v in self._metadata.items() if k not in ds.attrs}), path)
 
 
 def save_figure(fig, path: Path) -> None:

@@ -17,6 +17,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 
 @app.command("error-response")
@@ -67,6 +68,8 @@ def error_response_command(
     model = build_model(load_gear_set(config))
     result = error_response(model, freqs, mesh_model=mesh_model, sidebands=sidebands,
                             torque=torque_nm)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        model, analysis="manufacturing-error response", method=mesh_model, torque=torque_nm,
+        speed="the input speed follows each mesh frequency (error orders are shaft orders)"))
     if plot is not None:
         save_figure(result.plot(), plot)

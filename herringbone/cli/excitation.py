@@ -32,20 +32,21 @@ def excitation_command(
     check_outputs(fmt, out, plot)
     model = build_model(load_gear_set(config))
     summary = excitation_summary(model, torque=flag_value(torque, "torque", "--torque"))
+    from herringbone.results.metadata import run_metadata
+
+    meta = run_metadata(model, analysis="mesh excitation", method="excitation tables",
+                        torque=summary.torque, speed="not used", damping="not used")
     if fmt is Format.table:
         emit(summary.table() + "\n", out)
     elif fmt is Format.json:
         from herringbone.results.base import strict_json
-        from herringbone.results.metadata import run_metadata
 
-        meta = run_metadata(model, analysis="mesh excitation", method="excitation tables",
-                            torque=summary.torque, speed="not used", damping="not used")
         emit(strict_json({"metadata": meta, **summary.to_json_dict()}, indent=2), out)
     elif fmt is Format.csv:
         emit(summary.to_csv(), out)
     else:
         from herringbone.cli.tables import excitation_dataset, write_dataset
 
-        write_dataset(excitation_dataset(summary), fmt, out)
+        write_dataset(excitation_dataset(summary).assign_attrs(meta), fmt, out)
     if plot is not None:
         save_figure(summary.plot(), plot)

@@ -16,6 +16,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 MAX_COUNT = 10_000  # points of one sweep: more is a typo, and would hang or exhaust memory
 
@@ -72,6 +73,12 @@ def load_sharing_command(
     if torques is None and not gear_set.operating.input_torque > 0:
         raise ConfigError("operating.input_torque", "must be > 0 N m (or give --torque)")
     result = load_sharing(gear_set, torques, angle=angle_rad)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    single = torques is None or len(torques) == 1
+    meta = run_metadata(gear_set, analysis="static load sharing with tooth contact loss",
+                        method="contact (linear complementarity)", speed="static",
+                        damping="none (statics)",
+                        torque=(None if torques is None else float(torques[0])) if single
+                        else float("nan"))  # a torque sweep: see torque_nm
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=meta)
     if plot is not None:
         save_figure(result.plot(planets=True), plot)

@@ -16,6 +16,7 @@ from herringbone.cli.common import (
 )
 from herringbone.errors import ConfigError
 from herringbone.results.labels import mesh_for
+from herringbone.results.metadata import damping_text, run_metadata
 
 
 def _parse_span(text: str) -> tuple[float, float]:
@@ -76,6 +77,13 @@ def ntv_branch_command(
     with progress_callback(f"ntv-branch model {mesh_model} (stability)") as progress:
         result = ntv_branch(system, start, stop, n_harmonics=harmonics, stability=stability,
                             max_points=max_points, progress=progress)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    meta = run_metadata(
+        model, analysis="nonlinear time-varying branch (pseudo-arc-length continuation)",
+        method=f"harmonic balance, mesh model {mesh_model}",
+        torque=float(system.excitation.torque),
+        speed=("the input speed follows each mesh frequency (gyroscopic terms)"
+               if system.gyroscopic else "no gyroscopic terms"),
+        damping=damping_text(model.gear_set.damping).replace("a K +", "a K(t) +"))
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=meta)
     if plot is not None:
         save_figure(result.plot(meshes=mesh, title=f"model {mesh_model}"), plot)

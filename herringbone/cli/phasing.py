@@ -36,16 +36,16 @@ def phasing_command(
     gear_set = load_gear_set(config)
     used = flag_value(stagger, "angle", "--stagger")
     rules = selection_rules(gear_set, stagger=used, harmonics=harmonics)
-    if fmt is Format.json:
-        from herringbone.results.metadata import run_metadata
+    from herringbone.results.metadata import run_metadata
 
-        meta = run_metadata(gear_set, analysis="selection rules",
-                            method="cyclic sectors and left-right parity of the TE phases",
-                            stagger=used, speed="not used", damping="not used")
+    meta = run_metadata(gear_set, analysis="selection rules",
+                        method="cyclic sectors and left-right parity of the TE phases",
+                        stagger=used, speed="not used", damping="not used")
+    if fmt is Format.json:
         emit(strict_json({"metadata": meta, **rules.to_dict()}, indent=1), out)
     elif fmt is Format.table:
         emit(rules.table() + "\n", out)
     else:
         from herringbone.cli.tables import rules_dataset, write_dataset
 
-        write_dataset(rules_dataset(rules), fmt, out)
+        write_dataset(rules_dataset(rules).assign_attrs(meta), fmt, out)

@@ -15,6 +15,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 
 def _limits(text: str) -> list[float]:
@@ -56,7 +57,9 @@ def ring_command(
     gear_set = load_gear_set(config)
     with progress_callback("ring: full FE model, then each mode limit") as progress:
         result = ring_convergence(gear_set, _limits(limits), max_frequency, progress=progress)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        gear_set, analysis="elastic ring convergence", method="Craig-Bampton against full FE",
+        speed="at rest (no gyroscopic terms)", damping="undamped"))
     if plot is not None:
         from herringbone.analysis.modal import modal_analysis
 

@@ -17,6 +17,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 MAX_GYROSCOPIC_VALUES = 200
 
@@ -61,7 +62,9 @@ def sensitivity_command(
         result = frequency_sensitivity(
             gear_set, list(parameter) or None, max_frequency_hz=max_frequency, progress=progress
         )
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        gear_set, analysis="natural-frequency sensitivity", method="first-order (mode shapes)",
+        speed="at rest (no gyroscopic terms)", damping="undamped"))
 
 
 def _gyroscopic(gear_set, text, speed_rpm, max_frequency, fmt, out) -> None:
@@ -94,6 +97,9 @@ def _gyroscopic(gear_set, text, speed_rpm, max_frequency, fmt, out) -> None:
     else:
         ds = campbell.sensitivity(gear_set, path, values, **kwargs)
     change = ds["max_change_percent"].values
+    meta = run_metadata(gear_set, analysis=f"gyroscopic frequency sensitivity to {path}",
+                        method="complex eigenvalues (Campbell)", damping="undamped",
+                        speed=f"input speed {speeds[0]:g}-{speeds[-1]:g} rpm")
     if fmt is Format.table:
         rows = [f"max % change of the natural frequencies over {speeds[0]:g}-{speeds[-1]:g} rpm"
                 f" (below {max_frequency:g} Hz) against {path}" + (
@@ -103,12 +109,13 @@ def _gyroscopic(gear_set, text, speed_rpm, max_frequency, fmt, out) -> None:
         rows += [f"{v:>14.6g}  {c:>14.3f}" for v, c in zip(values, change, strict=True)]
         emit("\n".join(rows) + "\n", out)
     elif fmt is Format.json:
-        emit(json.dumps({"parameter": path, "values": values.tolist(),
-                         "max_change_percent": change.tolist()}), out)
+        emit(json.dumps({"metadata": meta, "parameter": path, "values": values.tolist(),
+                         "max_change_percent": change.tolist()}, allow_nan=False), out)
     elif fmt is Format.csv:
         emit("value,max_change_percent\n" + "".join(
             f"{v:.8g},{c:.6g}\n" for v, c in zip(values, change, strict=True)), out)
     else:
         from herringbone.results.io import save_dataset
 
-        save_dataset(ds, out)
+        save_dataset(ds.assign_attrs({k: v for k, v in meta.items() if k not in ds.attrs}),
+                     out)

@@ -9,6 +9,7 @@ import typer
 
 from herringbone.cli.app import app
 from herringbone.cli.common import Format, check_outputs, save_figure, write_result
+from herringbone.results.metadata import run_metadata
 
 
 @app.command("sensor")
@@ -68,6 +69,9 @@ def sensor_command(
         n_sidebands=sidebands,
         gyroscopic=not lti,
     )
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        gear_set, analysis="housing-fixed sensor at the ring",
+        method="linear time-invariant" if lti else "carrier-frame (turning carrier)",
+        speed=f"input speed {speed_rpm:g} rpm"))
     if plot is not None:
         save_figure(result.plot(), plot)

@@ -26,6 +26,50 @@ JSON_COMMANDS = {
     "ntv": ["ntv", SET, "--mesh-freq", "500:1500:2"],
 }
 NETCDF_COMMANDS = ("modes", "response", "response --gyroscopic", "campbell", "ntv")
+# The other commands with JSON and netCDF output, small runs (their own key vocabulary is
+# not checked here, only the metadata block).
+MEASURED = "frequency_hz,family\n987,in-phase\n1262,sequentially phased\n1902,in-phase\n"
+MORE_COMMANDS = {
+    "response --element-forces": ["response", SET, "--mesh-freq", "500:1500:3",
+                                  "--element-forces"],
+    "sensitivity": ["sensitivity", SET, "--parameter", "sun.polar_inertia",
+                    "--max-frequency", "2000"],
+    "sensitivity --gyroscopic": ["sensitivity", SET, "--gyroscopic",
+                                 "sun.polar_inertia=0.01:0.03:2", "--speed-rpm", "0:10000:2"],
+    "calibrate": ["calibrate", SET, "--measured", "{measured}", "--vary",
+                  "sun.polar_inertia=0.001:0.05"],
+    "load-sharing": ["load-sharing", "example:sondkar2012_errors", "--torque", "500:2000:2"],
+    "error-response": ["error-response", "example:sondkar2012_runout", "--mesh-freq", "2000"],
+    "ring": ["ring", "example:sondkar2012_thin_ring", "--limits", "5000,10000",
+             "--max-frequency", "2000"],
+    "ntv-branch": ["ntv-branch", SET, "--mesh-freq", "3000:3050", "--mesh-model", "I",
+                   "--max-points", "3", "--no-stability"],
+    "sensor": ["sensor", "example:sondkar2012_planetary", "--speed-rpm", "1000"],
+}
+# Commands that write no JSON or netCDF result, and why.
+NO_DATA_OUTPUT = {
+    "examples": "lists the bundled examples (text)",
+    "example": "prints a bundled config (TOML)",
+    "demo": "writes the HTML report of the bundled example",
+    "report": "writes the HTML report of a config",
+    "study": "writes a study store (its cases are checked in tests/study)",
+    "study-report": "writes the HTML report of a study store",
+}
+
+
+def _cli_commands() -> list[str]:
+    from herringbone.cli.app import app
+
+    return sorted(c.name for c in app.registered_commands)
+
+
+def _argv(name: str, folder) -> list[str]:
+    """The small run of command ``name`` (any flag variant), KeyError for an unknown one."""
+    variants = {**JSON_COMMANDS, **MORE_COMMANDS}
+    argv = variants[name]
+    measured = folder / "measured.csv"
+    measured.write_text(MEASURED)
+    return [str(measured) if a == "{measured}" else a for a in argv]
 
 
 def _numeric(value) -> bool:
@@ -177,3 +221,34 @@ def test_tables_use_one_set_of_column_names(results):
     for old in (r"\bDF\b", r"\bsep\b", r"\brms F\b"):  # whole words: "BDF periods" is fine
         assert not re.search(old, header), old
     assert "static mesh load W" in response and "static mesh load W" in ntv
+
+
+def test_every_cli_command_is_covered_by_the_metadata_test():
+    """A new command must join MORE_COMMANDS (or NO_DATA_OUTPUT, with the reason)."""
+    commands = set(_cli_commands())
+    covered = {argv[0] for argv in {**JSON_COMMANDS, **MORE_COMMANDS}.values()}
+    assert set(NO_DATA_OUTPUT) <= commands
+    assert commands - set(NO_DATA_OUTPUT) == covered
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", _cli_commands())
+def test_every_command_json_and_netcdf_carry_the_metadata(command, tmp_path):
+    """Over the CLI's own command list: a command without metadata (or without a small run
+    here) fails."""
+    if command in NO_DATA_OUTPUT:
+        pytest.skip(NO_DATA_OUTPUT[command])
+    variants = [n for n, argv in {**JSON_COMMANDS, **MORE_COMMANDS}.items() if argv[0] == command]
+    assert variants, f"{command}: add a small run to MORE_COMMANDS"
+    for name in variants:
+        argv = _argv(name, tmp_path)
+        doc_path, nc_path = tmp_path / "out.json", tmp_path / "out.nc"
+        assert main([*argv, "--format", "json", "--out", str(doc_path)]) == 0, name
+        meta = json.loads(doc_path.read_text())["metadata"]
+        assert set(meta) == set(METADATA_KEYS), name
+        assert meta["gear_set"].startswith("sondkar2012") and meta["analysis"], name
+        assert meta["planets"] == 4 and meta["method"] and meta["damping"], name
+        assert main([*argv, "--format", "netcdf", "--out", str(nc_path)]) == 0, name
+        with xr.open_dataset(nc_path, engine="h5netcdf") as ds:
+            missing = set(METADATA_KEYS) - set(ds.attrs)
+            assert not missing, (name, missing)
