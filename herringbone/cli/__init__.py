@@ -25,6 +25,7 @@ from herringbone.cli import load_sharing as _load_sharing  # noqa: F401,E402
 from herringbone.cli import modes as _modes  # noqa: F401,E402
 from herringbone.cli import ntv as _ntv  # noqa: F401,E402
 from herringbone.cli import ntv_branch as _ntv_branch  # noqa: F401,E402
+from herringbone.cli import report as _report  # noqa: F401,E402
 from herringbone.cli import response as _response  # noqa: F401,E402
 from herringbone.cli import ring as _ring  # noqa: F401,E402
 from herringbone.cli import sensitivity as _sensitivity  # noqa: F401,E402

@@ -1,7 +1,8 @@
 """Demo section: LTI forced response of sondkar2012 at stagger 0 / 90 / 180 deg (Figs. 2.7-2.12).
 
-Writes ``response_stagger{0,90,180}.nc`` (the full datasets), ``response_peaks.csv`` and
-``phasing.txt`` to ``out``; adds the selection rules, figures and a peaks table to the report.
+Writes ``response_stagger{0,90,180}.nc`` (the full datasets), ``response_peaks.csv``,
+``element_forces_stagger90.csv`` and ``phasing.txt`` to ``out``; adds the selection rules,
+figures, a peaks table and the static and dynamic bearing and support loads to the report.
 """
 
 from __future__ import annotations
@@ -88,6 +89,21 @@ def section(report: Report, out: Path) -> None:
     (out / "response_peaks.csv").write_text("\n".join(lines) + "\n")
     report.text("Resonance peaks, each labelled with the mode and the harmonic that drives it:")
     report.table(header, rows)
+    _element_loads(report, out, cases["stagger 90 deg"])
+
+
+def _element_loads(report: Report, out: Path, result) -> None:
+    """Static beside dynamic planet-bearing and support loads (stagger 90 deg); planet 1 only,
+    the other planets repeat it (equal load sharing, equally spaced planets)."""
+    from herringbone.report.config_report import element_loads_table
+    from herringbone.results.element_force import element_force_rows
+
+    (out / "element_forces_stagger90.csv").write_text(result.element_forces_csv())
+    rows = [r for r in element_force_rows(result.dataset)
+            if r["element"].startswith("support") or r["element"].startswith("bearing p1")]
+    element_loads_table(report, rows)
+    report.text("Stagger 90 deg; planet 1 shown (the other planets carry the same static "
+                "loads). All elements and mesh frequencies: element_forces_stagger90.csv.")
 
 
 def _key_numbers(report: Report, cases: dict) -> None:

@@ -195,12 +195,13 @@ def element_force_csv(ds) -> str:
     units = ds["component_units"].values
     lines = ["mesh_frequency_hz,element,component,units,static,dynamic,peak"]
     scale = _scale(ds)
+    elements = [str(e) for e in ds["element"].values]
     for e, c in _present(ds):
         s = "" if static is None else f"{_clean(static[e, c], scale[c]) + 0.0:.6g}"
+        head = f"{elements[e]},{names[e, c]},{units[c]},{s}"
         for i, fi in enumerate(f):
             p = "" if peak is None else f"{peak[i, e, c]:.6g}"
-            lines.append(f"{fi:.6g},{ds['element'].values[e]},{names[e, c]},{units[c]},{s},"
-                         f"{dyn[i, e, c]:.6g},{p}")
+            lines.append(f"{fi:.6g},{head},{dyn[i, e, c]:.6g},{p}")
     return "\n".join(lines) + "\n"
 
 

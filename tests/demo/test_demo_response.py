@@ -27,3 +27,13 @@ def test_demo_section(demo_dir):
     loaded = ResponseResult.load(demo_dir / "response_stagger90.nc").dataset
     assert loaded.sizes["mesh_frequency"] == demo.POINTS and loaded.attrs["stagger_deg"] == 90.0
     assert "translational-tilting" in (demo_dir / "phasing.txt").read_text()
+
+
+def test_demo_shows_static_beside_dynamic_bearing_loads(demo_dir):
+    html = section_html(demo_dir, "Planet-bearing and support loads")
+    assert "<td>bearing p1 L</td><td>F_t</td>" in html and "bearing p2" not in html
+    rows = list(csv.DictReader((demo_dir / "element_forces_stagger90.csv").open()))
+    assert {r["element"] for r in rows} >= {"bearing p4 R", "support carrier"}
+    tangential = [float(r["static"]) for r in rows
+                  if r["element"].startswith("bearing") and r["component"] == "F_t"]
+    assert min(tangential) > 0 and max(tangential) - min(tangential) < 1e-6 * max(tangential)
