@@ -53,8 +53,9 @@ def modes_command(
     if limit is not None:
         above = int((result.frequency_hz > limit).sum())
         if above:
-            text += (f"\n({above} more modes above {limit:g} Hz, beyond the excitation; "
-                     "--all lists them)")
+            why = ("the --max-frequency limit" if max_frequency is not None else
+                   "beyond the excitation: highest TE harmonic x 10 kHz")
+            text += f"\n({above} more modes above {limit:g} Hz, {why}; --all lists them)"
     write_result(result, fmt, out, text, result.to_json())
     index = mode if mode > 0 else int(result.dataset["mode"].values[result.elastic][0])
     if plot is not None:

@@ -9,6 +9,7 @@ import typer
 from herringbone.cli.app import app
 from herringbone.cli.common import (
     Format,
+    parse_range,
     progress_callback,
     require_out_for_netcdf,
     save_figure,
@@ -19,30 +20,57 @@ from herringbone.results.labels import mesh_for
 from herringbone.results.metadata import damping_text, run_metadata
 
 
-def _parse_span(text: str) -> tuple[float, float]:
+def _parse_span(text: str) -> tuple[float, float, int | None]:
+    """``START:STOP:COUNT`` (the sweep syntax of every command; COUNT: the most points along
+    the branch, whose steps adapt) or ``START:STOP``; START may lie above STOP (the branch
+    then runs down). Returns START, STOP and COUNT (None without it)."""
+    from herringbone.limits import MAX_MESH_FREQUENCY_HZ
+
+    parts = text.split(":")
+    if len(parts) not in (2, 3) or len(text) > 100:
+        raise ConfigError("--mesh-freq", f"expected START:STOP:COUNT (or START:STOP) in Hz, "
+                                         f"got {text[:100]!r}")
     try:
-        start, stop = (float(v) for v in text.split(":"))
+        start, stop = float(parts[0]), float(parts[1])
     except ValueError:
-        raise ConfigError("--mesh-freq", f"expected START:STOP in Hz, got {text!r}") from None
+        raise ConfigError("--mesh-freq", f"expected START:STOP:COUNT (or START:STOP) in Hz, "
+                                         f"got {text!r}") from None
     if not (start > 0 and stop > 0) or start == stop or not all(
             map(lambda v: v < float("inf"), (start, stop))):
         raise ConfigError("--mesh-freq", f"need two different finite frequencies > 0 Hz, "
                                          f"got {text!r}")
-    return start, stop
+    count = None
+    if len(parts) == 3:  # the common parser checks COUNT and the bounds (in rising order)
+        low, high = sorted((start, stop))
+        count = parse_range(f"{low!r}:{high!r}:{parts[2]}", "--mesh-freq", MAX_BRANCH_POINTS,
+                            MAX_MESH_FREQUENCY_HZ).size
+        if count < 3:
+            raise ConfigError("--mesh-freq", f"COUNT (the most points along the branch) must "
+                                             f"be >= 3, got {parts[2]!r}")
+    return start, stop, count
+
+
+DEFAULT_MAX_POINTS = 400
+MAX_BRANCH_POINTS = 5000
 
 
 @app.command("ntv-branch")
 def ntv_branch_command(
     config: str = typer.Argument(..., help="Gear-set TOML file or example:NAME"),
-    mesh_freq: str = typer.Option(..., "--mesh-freq",
-                                  help="START:STOP, Hz: the branch starts at START"),
+    mesh_freq: str = typer.Option(
+        ..., "--mesh-freq",
+        help="START:STOP:COUNT, Hz: the branch runs from START towards STOP (START > STOP "
+             "runs down) with at most COUNT points (its steps adapt); START:STOP takes "
+             "COUNT from --max-points"),
     mesh_model: str = typer.Option("II", "--mesh-model", help="Mesh model I, II, III or IV"),
     torque: float | None = typer.Option(None, "--torque",
                                         help="Input torque, N m (selects a load case)"),
     harmonics: int = typer.Option(16, "--harmonics", help="Harmonics of the balance"),
     stability: bool = typer.Option(True, "--stability/--no-stability",
                                    help="Floquet multipliers at every point"),
-    max_points: int = typer.Option(400, "--max-points", help="Most points along the branch"),
+    max_points: int | None = typer.Option(
+        None, "--max-points", help="Most points along the branch (default 400; or COUNT of "
+        "--mesh-freq)"),
     fmt: Format = typer.Option(Format.table, "--format", help="Output format"),
     out: Path | None = typer.Option(None, "--out", help="Write output to FILE"),
     plot: Path | None = typer.Option(None, "--plot",
@@ -65,9 +93,13 @@ def ntv_branch_command(
         raise ConfigError("--mesh-model", f"expected one of I, II, III, IV, got {mesh_model!r}")
     if not 1 <= harmonics <= 128:
         raise ConfigError("--harmonics", f"must be 1..128, got {harmonics}")
-    if max_points < 3:
+    if max_points is not None and max_points < 3:
         raise ConfigError("--max-points", f"must be >= 3, got {max_points}")
-    start, stop = _parse_span(mesh_freq)
+    start, stop, count = _parse_span(mesh_freq)
+    if count is not None and max_points is not None and count != max_points:
+        raise ConfigError("--max-points", f"{max_points} contradicts COUNT {count} of "
+                                          "--mesh-freq; give one of them")
+    max_points = count or max_points or DEFAULT_MAX_POINTS
     model = build_model(load_gear_set(config))
     try:  # "sp1L" (the default) names "sp1" on a single-sided set
         mesh = [mesh_for(model.meshes.labels, m) for m in mesh]

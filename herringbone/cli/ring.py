@@ -18,23 +18,29 @@ from herringbone.errors import ConfigError
 from herringbone.results.metadata import run_metadata
 
 
-def _limits(text: str) -> list[float]:
+def _limits(texts: list[str]) -> list[float]:
+    """The repeated ``--limits`` values (Hz); a comma list in one value, the former form,
+    is read too."""
     try:
-        values = [float(x) for x in text.split(",") if x.strip()]
+        values = [float(x) for text in texts for x in text.split(",") if x.strip()]
     except ValueError:
         raise ConfigError(
-            "--limits", f"expected comma-separated frequencies in Hz, got {text!r}"
+            "--limits", f"expected frequencies in Hz (repeat the flag), got {texts!r}"
         ) from None
     if not values:
         raise ConfigError("--limits", "give at least one frequency")
+    if not all(0 < v < float("inf") for v in values):
+        raise ConfigError("--limits", f"frequencies must be finite and > 0 Hz, got {values}")
     return values
 
 
 @app.command("ring")
 def ring_command(
     config: str = typer.Argument(..., help="Gear-set TOML file or example:NAME"),
-    limits: str = typer.Option(
-        "5000,10000,20000,40000", "--limits", help="Fixed-interface mode limits to try, Hz"
+    limits: list[str] = typer.Option(
+        ["5000", "10000", "20000", "40000"], "--limits",
+        help="Fixed-interface mode limit to try, Hz; repeat the flag for several "
+             "(--limits 5000 --limits 10000), like every list flag",
     ),
     max_frequency: float = typer.Option(
         5000.0, "--max-frequency", help="Compare system frequencies up to this, Hz"

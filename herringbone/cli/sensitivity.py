@@ -84,6 +84,9 @@ def _gyroscopic(gear_set, text, speed_rpm, max_frequency, fmt, out) -> None:
         raise ConfigError("--gyroscopic",
                           f"COUNT must be 1 to {MAX_GYROSCOPIC_VALUES}, got {count}")
     start, stop = (parse_value(gear_set, path, p, "--gyroscopic") for p in parts[:2])
+    if stop < start or (count > 1 and stop == start):
+        raise ConfigError("--gyroscopic", f"need START < STOP (START = STOP for COUNT 1), "
+                          f"got {text!r}")
     values = np.linspace(start, stop, count)
     from herringbone.limits import MAX_CAMPBELL_SPEEDS, MAX_SPEED_RPM
 

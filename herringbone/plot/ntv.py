@@ -48,7 +48,8 @@ def plot_time_history(result, mesh_frequency_hz: float, mesh: str = "sp1L", cycl
     ax1.plot(t, np.concatenate([np.tile(force, cycles), force[:1]]), lw=1.2)
     ax1.set_xlabel("mesh cycles")
     ax1.set_ylabel("mesh force (N)")
-    ax1.set_title(f"{_mesh_name(mesh)} at {frequency:g} Hz, model {ds.attrs.get('mesh_model')} "
+    name = _mesh_name(mesh, ds["mesh"].values)
+    ax1.set_title(f"{name} at {frequency:g} Hz, model {ds.attrs.get('mesh_model')} "
                   f"({ds.attrs.get('method')})", fontsize=9, loc="left")
     ax1.grid(alpha=0.3)
     orders = spec["order"].values

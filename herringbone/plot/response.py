@@ -31,8 +31,14 @@ def mesh_curve(ds, quantity: str, kind: str, side: str) -> np.ndarray:
     return ds[quantity].values[:, mask].max(axis=1)
 
 
-def mesh_name(mesh: str) -> str:
-    """``sp1L`` -> ``sp1L (left sun-planet 1)``: the label every table uses, then words."""
+def mesh_name(mesh: str, labels=None) -> str:
+    """``sp1L`` -> ``sp1L (left sun-planet 1)``: the label every table uses, then words.
+
+    With the dataset's mesh ``labels``, a side default names the mesh of a single-sided set
+    (``sp1L`` -> ``sp1 (sun-planet 1)``: no left or right where there is one side).
+    """
+    if labels is not None:
+        mesh = mesh_for(labels, mesh)
     kind = "sun-planet" if mesh.startswith("sp") else "ring-planet"
     side = {"L": "left ", "R": "right "}.get(mesh[-1], "")
     number = mesh[2:-1] if side else mesh[2:]
@@ -151,7 +157,7 @@ def plot_sweep(
             pending.append((ax, marks))
         ax.set_ylim(offset if quantity == "dynamic_factor" else 0, offset + 1.6 * (top - offset))
         if isinstance(panel, str):
-            ax.set_title(f"{mesh_name(panel)} mesh", fontsize=10)
+            ax.set_title(f"{mesh_name(panel, curves[0][0]['mesh'].values)} mesh", fontsize=10)
         else:
             kind, side = panel
             where = " ".join(s for s in (SIDE_NAMES[side], KIND_NAMES[kind]) if s)

@@ -11,18 +11,26 @@ import numpy as np
 
 from herringbone.results.base import DatasetResult
 
+# Lines below this fraction of the strongest are round-off of lines that cancel (e.g. the
+# non-planet-pass sidebands of a full 360 deg window, ~1e-11 of the mesh line).
+ROUND_OFF = 1e-9
+
 
 class FixedSensorResult(DatasetResult):
     """Spectrum lines a housing-fixed transducer sees; export and draw like other results."""
 
     def strongest(self, count: int = 12) -> list[dict]:
-        """The ``count`` strongest spectrum frequencies, with their carrier order."""
+        """The ``count`` strongest spectrum frequencies, with their carrier order; lines below
+        :data:`ROUND_OFF` of the strongest (round-off of cancelled lines) are left out."""
         ds = self.dataset
         amp = ds["spectrum_n"].values
         f = ds["frequency"].values
         f_c = float(ds.attrs["carrier_frequency_hz"])
+        floor = ROUND_OFF * float(np.max(amp, initial=0.0))
         out = []
         for k in np.argsort(-amp, kind="stable")[:count]:
+            if not amp[k] > floor:
+                break
             out.append(
                 {
                     "frequency_hz": float(f[k]),
@@ -75,6 +83,7 @@ class FixedSensorResult(DatasetResult):
                 f"{line['frequency_hz']:>12.2f} {line['carrier_order']:>12.3f} "
                 f"{line['amplitude_n']:>14.4g}"
             )
+        rows.append(f"(lines below {ROUND_OFF:g} of the strongest are round-off, left out)")
         return "\n".join(rows)
 
     def plot(self, ax=None):

@@ -12,6 +12,7 @@ import os
 import socket
 import time
 import traceback
+import warnings
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from functools import cached_property
@@ -19,7 +20,7 @@ from functools import cached_property
 import numpy as np
 import xarray as xr
 
-from herringbone.errors import HerringboneError
+from herringbone.errors import ArrangementNote, HerringboneError
 from herringbone.study.cases import Case, case_gear_set
 from herringbone.study.metrics import METRICS
 from herringbone.study.schema import Analyses, MetricSpec
@@ -201,12 +202,16 @@ def compute_case(task: CaseTask) -> xr.Dataset:
     status, error, trace = "ok", "", ""
     ctx = None
     try:
-        gear_set = case_gear_set(task.base, task.case)
-        ctx = CaseContext(gear_set, task.analyses)
-        for name in task.analyses.enabled():  # every requested analysis, metric or not
-            getattr(ctx, name)
-        for spec in task.metrics:
-            values[spec.label] = float(METRICS[spec.kind].compute(ctx, spec))
+        # Arrangement notes (the rigid-body note ...) are the base set's: the driver says them
+        # once (runner.say_base_notes), not every worker once more.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ArrangementNote)
+            gear_set = case_gear_set(task.base, task.case)
+            ctx = CaseContext(gear_set, task.analyses)
+            for name in task.analyses.enabled():  # every requested analysis, metric or not
+                getattr(ctx, name)
+            for spec in task.metrics:
+                values[spec.label] = float(METRICS[spec.kind].compute(ctx, spec))
     except Exception as exc:  # a failing case is recorded, never raised
         status, error = "failed", _error_message(exc)
         trace = "".join(traceback.format_exception(exc)[-6:])

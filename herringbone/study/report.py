@@ -37,18 +37,23 @@ def _fmt(value) -> str:
 
 
 def case_table(ds: xr.Dataset) -> tuple[list[str], list[list]]:
-    """Header and rows: case, parameters, metrics, status."""
+    """Header and rows: case (numbered from 1), parameters, metrics, status."""
     params, mets = parameters(ds), metrics(ds)
     header = ["case"] + [_with_unit(ds, p) for p in params] + [_with_unit(ds, m) for m in mets]
     header.append("status")
     rows = []
     for i in range(ds.sizes["case"]):
-        row = [int(ds["case"].values[i])]
+        row = [case_number(ds["case"].values[i])]
         row += [_value(ds[p].values[i]) for p in params]
         row += [_value(ds[m].values[i]) for m in mets]
         row.append(str(ds["status"].values[i]))
         rows.append(row)
     return header, rows
+
+
+def case_number(case_id) -> int:
+    """The number a person reads for case id ``case_id`` (ids from 0, numbers from 1)."""
+    return int(case_id) + 1
 
 
 def _value(v):
@@ -65,7 +70,8 @@ def _with_unit(ds, name: str) -> str:
 
 
 def ranked(ds: xr.Dataset, metric: str, n: int = N_RANKED) -> tuple[list[int], list[int]]:
-    """Best and worst ``n`` ok cases by ``metric`` (its ``better`` sense)."""
+    """Best and worst ``n`` ok cases by ``metric`` (its ``better`` sense): case ids (from 0;
+    :func:`case_number` gives the printed numbers)."""
     ok = (ds["status"].values == "ok") & np.isfinite(ds[metric].values)
     ids = ds["case"].values[ok]
     order = np.argsort(ds[metric].values[ok], kind="stable")
@@ -122,8 +128,9 @@ def text_report(ds: xr.Dataset) -> str:
     if objective in ds:
         best, worst = ranked(ds, objective)
         sense = ds[objective].attrs.get("better", "lower")
-        lines += ["", f"objective {objective} ({sense} is better): best cases {best}, "
-                  f"worst cases {worst}"]
+        lines += ["", f"objective {objective} ({sense} is better): best cases "
+                  f"{[case_number(c) for c in best]}, worst cases "
+                  f"{[case_number(c) for c in worst]}"]
     sens = sensitivity(ds)
     if sens:
         lines += ["", _text_table(["metric", "parameter", "measure", "value"],
@@ -131,7 +138,7 @@ def text_report(ds: xr.Dataset) -> str:
     failed = np.isin(ds["status"].values, ["failed", "corrupt"])
     if failed.any():
         lines += ["", "failed cases:"]
-        lines += [f"  case {int(c)}: {e}" for c, e in
+        lines += [f"  case {case_number(c)}: {e}" for c, e in
                   zip(ds["case"].values[failed], ds["error"].values[failed], strict=True)]
     return "\n".join(lines)
 
@@ -195,7 +202,8 @@ def add_to_report(report, ds: xr.Dataset, store: Path | None = None, max_curves:
         ok = [int(c) for c in ds["case"].values[ds["status"].values == "ok"]][:max_curves]
         st = StudyStore(store)
         short = len(parameters(ds)) <= 2 and all(len(_case_label(ds, c)) <= 40 for c in ok)
-        cases = [(_case_label(ds, c) if short else f"case {c}", st.load_case(c)) for c in ok]
+        cases = [(_case_label(ds, c) if short else f"case {case_number(c)}", st.load_case(c))
+                 for c in ok]
         if cases and "response_force_max" in cases[0][1]:
             for kind in ("sp", "rp"):
                 report.figure(response_figure(cases, kind=kind),
@@ -204,7 +212,7 @@ def add_to_report(report, ds: xr.Dataset, store: Path | None = None, max_curves:
     failed = np.isin(ds["status"].values, ["failed", "corrupt"])
     if failed.any():
         report.text("Failed cases and their errors:")
-        report.table(["case", "error"], [[int(c), str(e)] for c, e in zip(
+        report.table(["case", "error"], [[case_number(c), str(e)] for c, e in zip(
             ds["case"].values[failed], ds["error"].values[failed], strict=True)])
 
 

@@ -254,6 +254,7 @@ def run_study(
         raise ConfigError("--workers", f"must lie in 1..{MAX_WORKERS}, got {workers}")
     cases = expand_cases(study)
     base = study.base_data()
+    say_base_notes(base)
     client, own_client = connect(scheduler) if executor == "dask" else (None, False)
     try:
         store = open_or_create(Path(store), study, base, cases, resume)
@@ -261,6 +262,18 @@ def run_study(
     finally:
         if own_client:
             client.close()
+
+
+def say_base_notes(base: dict) -> None:
+    """The base gear set's arrangement notes (e.g. the rigid-body note), once, here in the
+    driver: the cases keep theirs quiet (one per worker process said the same line)."""
+    from herringbone.config.io import load_gear_set
+    from herringbone.model.assembly import build_model
+
+    try:
+        build_model(load_gear_set(base))
+    except Exception:  # noqa: BLE001 (a base the cases complete is no error of its own)
+        pass
 
 
 def _run(store: StudyStore, study: Study, cases: list[Case], base: dict, executor: str,

@@ -444,6 +444,11 @@ def open_study(path: str | Path) -> xr.Dataset:
         elapsed_s=("case", elapsed),
     )
     ds = xr.Dataset(data, coords=coords)
+    # Ids count from 0 (cases/case-000000.nc); a person reads case numbers, from 1.
+    ds["case"].attrs["long_name"] = ("case id, from 0 as in the case files "
+                                     "cases/case-NNNNNN.nc (case_number = case + 1)")
+    ds = ds.assign_coords(case_number=("case", np.arange(n) + 1, {
+        "long_name": "case number as the reports and tables print it, from 1"}))
     for name in names:
         if units.get(name):
             ds[name].attrs["units"] = units[name]

@@ -52,7 +52,10 @@ def test_study_report_tables_figures_best_and_worst(store, tmp_path, capsys):
     ds = open_study(store)
     best, worst = ranked(ds, "kv")
     assert best[0] == int(ds["case"].values[np.nanargmin(ds["kv"].values)])
-    assert f"best cases {best}" in text and f"worst cases {worst}" in text
+    # Printed case numbers count from 1 (ids, and the case files, from 0).
+    assert f"best cases {[c + 1 for c in best]}" in text
+    assert f"worst cases {[c + 1 for c in worst]}" in text
+    assert (ds["case_number"].values == ds["case"].values + 1).all()
     assert "planets.count: Input should be greater than or equal to 1" in text
     html = (out / "report.html").read_text()
     assert html.count("<img") >= 4  # a sensitivity figure per metric, response curves

@@ -40,7 +40,7 @@ MORE_COMMANDS = {
                   "sun.polar_inertia=0.001:0.05"],
     "load-sharing": ["load-sharing", "example:sondkar2012_errors", "--torque", "500:2000:2"],
     "error-response": ["error-response", "example:sondkar2012_runout", "--mesh-freq", "2000"],
-    "ring": ["ring", "example:sondkar2012_thin_ring", "--limits", "5000,10000",
+    "ring": ["ring", "example:sondkar2012_thin_ring", "--limits", "5000", "--limits", "10000",
              "--max-frequency", "2000"],
     "ntv-branch": ["ntv-branch", SET, "--mesh-freq", "3000:3050", "--mesh-model", "I",
                    "--max-points", "3", "--no-stability"],
