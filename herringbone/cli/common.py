@@ -151,7 +151,8 @@ def json_with_metadata(json_text: str, metadata: dict) -> str:
     doc = json.loads(json_text)
     if not isinstance(doc, dict) or "metadata" in doc:
         return json_text
-    return json.dumps({"metadata": metadata, **doc}, indent=1)
+    indent = 1 if json_text.startswith("{\n") else None  # keep the command's layout
+    return json.dumps({"metadata": metadata, **doc}, indent=indent)
 
 
 def _with_metadata(result, metadata: dict):

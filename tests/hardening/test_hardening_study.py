@@ -60,7 +60,8 @@ def test_corrupt_cases_are_reported_then_recomputed_on_resume(stored):
 
     ds = open_study(store.path)  # goes on past the bad file
     assert ds["status"].values[0] == "corrupt" and "cannot be read" in ds["error"].values[0]
-    assert "case 0: case file case-000000.nc cannot be read" in text_report(ds)
+    # Printed numbers count from 1; the file keeps its 0-based id.
+    assert "case 1: case file case-000000.nc cannot be read" in text_report(ds)
 
     summary = run_study(load_study(path), store.path, executor="serial", resume=True)
     assert summary.computed == 2 and summary.already_stored == 1
