@@ -212,7 +212,7 @@ def test_study_report_command_goes_on_past_a_corrupt_case(stored, capsys):
     store.case_path(2).write_bytes(b"not netCDF")
     rc, out, err, _ = run_cli(capsys, "study-report", store.path, "--out", store.path / "r")
     assert rc == 0, err
-    assert "case 2: case file case-000002.nc cannot be read" in out
+    assert "case 3: case file case-000002.nc cannot be read" in out  # numbers from 1
     assert (store.path / "r" / "report.html").is_file()
 
 
