@@ -238,4 +238,16 @@ def compute_case(task: CaseTask) -> xr.Dataset:
         run_id=task.run_id,
         study_hash=task.study_hash,
     )
+    if ctx is not None:  # the run metadata of every result, for this case's gear set
+        ds.attrs.update({k: v for k, v in case_metadata(ctx.gear_set, task.analyses).items()
+                         if k not in ds.attrs})
     return ds
+
+
+def case_metadata(gear_set, analyses) -> dict:
+    """:func:`herringbone.results.metadata.run_metadata` of one study case (or the base)."""
+    from herringbone.results.metadata import run_metadata
+
+    return run_metadata(gear_set, analysis="design-study case",
+                        method=", ".join(analyses.enabled()) or "none",
+                        speed="as each analysis of the study takes it (docs/studies.md)")

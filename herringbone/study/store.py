@@ -377,6 +377,19 @@ def _index_record(ds: xr.Dataset) -> dict:
     }
 
 
+def _base_metadata(base, study) -> dict:
+    """The run metadata of the study's base gear set (empty when the base alone is invalid)."""
+    from herringbone.config.io import load_gear_set
+    from herringbone.errors import HerringboneError
+    from herringbone.study.compute import case_metadata
+
+    try:
+        meta = case_metadata(load_gear_set(base), study.analyses)
+    except (HerringboneError, TypeError, ValueError):
+        return {}
+    return {**meta, "analysis": f"design study {study.name} (base gear set)"}
+
+
 def open_study(path: str | Path) -> xr.Dataset:
     """The study's metrics by case, with parameter coordinates.
 
@@ -463,4 +476,5 @@ def open_study(path: str | Path) -> xr.Dataset:
         parameters=json.dumps([p.label for p in study.parameters]),
         store=str(store.path),
     )
+    ds.attrs.update(_base_metadata(meta.get("base"), study))
     return ds

@@ -6,6 +6,7 @@ import csv
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from herringbone.cli import main
 from herringbone.study.report import ranked
@@ -86,3 +87,20 @@ def test_sampled_study_report_uses_correlation(tmp_path):
     assert measure == "correlation" and parameter == "meshes.sun_planet_stiffness"
     assert r > 0.9  # a stiffer mesh, a higher lowest natural frequency
     assert (study_report(ds, tmp_path / "rep", summary.store)).stat().st_size > 10_000
+
+
+def test_study_store_and_report_tables_carry_the_run_metadata(store, tmp_path):
+    """The study command's case files and study-report's metrics.nc carry the metadata block
+    of every other command (tests/ux/test_ux_vocabulary.py checks those)."""
+    from herringbone.results.metadata import METADATA_KEYS
+    from herringbone.study.store import StudyStore
+
+    ds = open_study(store)
+    ok = int(ds["case"].values[ds["status"].values == "ok"][0])
+    case = StudyStore(store).load_case(ok)
+    assert set(METADATA_KEYS) <= set(case.attrs)
+    assert case.attrs["gear_set"] == "tiny base" and case.attrs["kind"] == "single-helical"
+    assert set(METADATA_KEYS) <= set(ds.attrs) and "design study tiny" in ds.attrs["analysis"]
+    assert main(["study-report", str(store), "--out", str(tmp_path / "r")]) == 0
+    with xr.open_dataset(tmp_path / "r" / "metrics.nc", engine="h5netcdf") as metrics:
+        assert set(METADATA_KEYS) <= set(metrics.attrs)

@@ -52,8 +52,10 @@ NO_DATA_OUTPUT = {
     "example": "prints a bundled config (TOML)",
     "demo": "writes the HTML report of the bundled example",
     "report": "writes the HTML report of a config",
-    "study": "writes a study store (its cases are checked in tests/study)",
-    "study-report": "writes the HTML report of a study store",
+    # A store and its report tables, no --format: their metadata is checked in
+    # tests/study/test_cli.py::test_study_store_and_report_tables_carry_the_run_metadata.
+    "study": "writes a study store (case files carry the metadata)",
+    "study-report": "writes the HTML report and metrics.nc (carries the metadata)",
 }
 
 
