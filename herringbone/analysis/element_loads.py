@@ -15,6 +15,8 @@ import numpy as np
 from herringbone.errors import ConfigError
 from herringbone.results.response import periodic_extremes
 
+STATIC_ROUND_OFF = 1e-9  # static loads below this fraction of the largest are round-off
+
 
 def static_element_forces(model, rows: np.ndarray, torque: float | None = None):
     """Static spring forces ``rows @ q_s`` (row,), or None where no static solution exists.
@@ -32,15 +34,19 @@ def static_element_forces(model, rows: np.ndarray, torque: float | None = None):
     used = model.gear_set.operating.input_torque if torque is None else float(torque)
     if not np.isfinite(used):
         return None
-    rigid = rigid_modes(model)
-    try:
-        force = static_torque(model, used, rigid)
-    except ConfigError:  # more free rigid-body motions than the output can balance
-        return None
-    q_s = np.linalg.solve(model.deflated_stiffness(rigid), force)
-    if np.mean(model.V @ q_s) < 0:  # the torque sense that loads the flanks V is built for
-        q_s = -q_s
-    return rows @ q_s
+    cache = model.__dict__.setdefault("_static_solutions", {})  # one solve per torque
+    if used not in cache:
+        rigid = rigid_modes(model)
+        try:
+            force = static_torque(model, used, rigid)
+        except ConfigError:  # more free rigid-body motions than the output can balance
+            cache[used] = None
+        else:
+            q_s = np.linalg.solve(model.deflated_stiffness(rigid), force)
+            if np.mean(model.V @ q_s) < 0:  # the torque sense that loads the flanks V
+                q_s = -q_s
+            cache[used] = q_s
+    return None if cache[used] is None else rows @ cache[used]
 
 
 def periodic_element_forces(harmonics_rows: np.ndarray, harmonics: np.ndarray, static=None):
@@ -55,12 +61,23 @@ def periodic_element_forces(harmonics_rows: np.ndarray, harmonics: np.ndarray, s
     Returns
     -------
     dynamic, peak : ndarray, shape (mesh_frequency, row); ``peak`` None without ``static``.
+
+    Notes
+    -----
+    Rows whose static load is round-off (below :data:`STATIC_ROUND_OFF` of the largest, e.g.
+    radial bearing loads zero by symmetry) get ``|g_s| + dynamic`` (equal to the peak within
+    that round-off) instead of a second periodic maximum: about a third of the rows of the
+    example need one.
     """
     dynamic = periodic_extremes(harmonics_rows, harmonics, axis=1)
     if static is None:
         return dynamic, None
-    n = harmonics_rows.shape[0]
-    mean = np.broadcast_to(np.asarray(static, dtype=complex), (n, 1, static.size))
-    both = np.concatenate([mean, harmonics_rows], axis=1)
-    peak = periodic_extremes(both, np.concatenate([[0], harmonics]), axis=1)
+    static = np.asarray(static, dtype=float)
+    peak = np.abs(static) + dynamic
+    loaded = np.flatnonzero(np.abs(static) > STATIC_ROUND_OFF * np.abs(static).max(initial=0))
+    if loaded.size:
+        n = harmonics_rows.shape[0]
+        mean = np.broadcast_to(static[loaded].astype(complex), (n, 1, loaded.size))
+        both = np.concatenate([mean, harmonics_rows[:, :, loaded]], axis=1)
+        peak[:, loaded] = periodic_extremes(both, np.concatenate([[0], harmonics]), axis=1)
     return dynamic, peak
