@@ -18,7 +18,11 @@ def demo_command(
         "response, campbell, ntv, study"
     ),
 ) -> None:
-    """Modes, forced response, Campbell diagram, nonlinear models, a small study."""
+    """Modes, forced response, Campbell diagram, nonlinear models, a small study.
+
+    The bundled example only; `herringbone report CONFIG --out DIR` makes the sections that
+    apply for your own config.
+    """
     from herringbone.demo import run_demo
 
     start = time.perf_counter()

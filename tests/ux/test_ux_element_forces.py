@@ -131,3 +131,13 @@ def test_cli_element_forces_table_csv_json(tmp_path, capsys):
                                    "at_mesh_frequency_hz", "peak_max",
                                    "peak_at_mesh_frequency_hz"}
     assert doc["metadata"]["gear_set"] == "sondkar2012"
+
+
+def test_single_sided_bearings_have_no_side():
+    from herringbone.model.assembly import build_model
+    from herringbone.model.element_layout import element_layout
+    from tests.conftest import variant
+
+    model = build_model(variant({"kind": "single-helical"}))
+    names = element_layout(model, model.element_springs()).names
+    assert "bearing p1" in names and not any(n.endswith((" L", " R")) for n in names)
