@@ -120,9 +120,12 @@ def element_loads_table(report: Report, rows: list[dict]) -> None:
     def num(value):
         return "-" if value is None else f"{value:.4g}"
 
+    def freq(value):
+        return "-" if value is None else f"{value:.0f}"
+
     report.table(header, [[r["element"], r["component"], r["units"], num(r["static"]),
-                           num(r["dynamic_max"]), f"{r['at_mesh_frequency_hz']:.0f}",
-                           num(r["peak_max"]), num(r["peak_at_mesh_frequency_hz"])]
+                           num(r["dynamic_max"]), freq(r["at_mesh_frequency_hz"]),
+                           num(r["peak_max"]), freq(r["peak_at_mesh_frequency_hz"])]
                           for r in rows])
 
 

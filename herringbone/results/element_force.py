@@ -123,7 +123,8 @@ def element_force_rows(ds) -> list[dict]:
 
     ``element``, ``component`` (the name in the element's frame, e.g. ``F_r``), ``units``,
     ``static`` (signed static load; None without it), ``dynamic_max`` (largest dynamic
-    amplitude), ``at_mesh_frequency_hz`` (where it peaks), ``peak_max`` (largest peak load,
+    amplitude), ``at_mesh_frequency_hz`` (where it peaks; None where the dynamic amplitude is
+    round-off throughout), ``peak_max`` (largest peak load,
     None without a static load) and ``peak_at_mesh_frequency_hz``.
     """
     f = ds["mesh_frequency"].values
@@ -146,6 +147,8 @@ def element_force_rows(ds) -> list[dict]:
             j = int(np.nanargmax(peak[:, e, c]))
             row["peak_max"] = _finite(_clean(peak[j, e, c], scale[c]))
             row["peak_at_mesh_frequency_hz"] = float(f[j])
+        if row["dynamic_max"] == 0:  # round-off throughout: no frequency where it peaks
+            row["at_mesh_frequency_hz"] = None
         rows.append(row)
     return rows
 
@@ -178,7 +181,7 @@ def element_force_table(ds) -> str:
     for r in element_force_rows(ds):
         lines.append(
             f"{r['element']:<16} {r['component']:<4} {r['units']:<5} {_num(r['static'], 11)} "
-            f"{_num(r['dynamic_max'], 11)} {r['at_mesh_frequency_hz']:>12.1f} "
+            f"{_num(r['dynamic_max'], 11)} {_num(r['at_mesh_frequency_hz'], 12, '.1f')} "
             f"{_num(r['peak_max'], 11)} "
             f"{_num(r['peak_at_mesh_frequency_hz'], 12, '.1f')}"
         )

@@ -96,6 +96,11 @@ def test_rows_leave_out_round_off(response):
     assert ("bearing p1 L", "F_t") in pairs and ("support carrier", "M_z") in pairs
     # Stagger 0: the axial support forces cancel by symmetry (~1e-9 N beside ~1e4 N).
     assert ("support sun", "F_z") not in pairs
+    # The carrier's torsional support has a static reaction and no dynamic load (star set):
+    # its dynamic amplitude is round-off, printed 0 with no frequency where it "peaks".
+    carrier = next(r for r in rows if (r["element"], r["component"]) == ("support carrier", "M_z"))
+    assert carrier["dynamic_max"] == 0 and carrier["at_mesh_frequency_hz"] is None
+    assert carrier["peak_max"] == pytest.approx(abs(carrier["static"]), rel=1e-9)
     largest = max(abs(r["static"]) for r in rows)
     assert all(r["static"] == 0 or abs(r["static"]) > ROUND_OFF * largest for r in rows)
 
