@@ -44,6 +44,8 @@ COMMANDS: dict[str, list[str]] = {
     "response floating sun": ["response", "example:sondkar2012_floating_sun",
                               "--mesh-freq", "200:10000:30"],
     "response gyroscopic": ["response", SET, "--mesh-freq", "100:10000:30", "--gyroscopic"],
+    "response element forces stagger 90": ["response", SET, "--mesh-freq", "100:10000:30",
+                                           "--stagger", "90 deg", "--element-forces"],
     "campbell": ["campbell", SET, "--speed-rpm", "0:20000:11", "--max-frequency", "6000"],
     **{f"ntv hb model {m}": ["ntv", SET, "--mesh-model", m, "--torque", "1000",
                             "--mesh-freq", "500:9000:8"] for m in ("I", "II", "III", "IV")},
