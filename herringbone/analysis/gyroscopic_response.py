@@ -127,7 +127,9 @@ def gyroscopic_sweep(
     check_sweep_memory(model, f.size, te.harmonics.size)
     modes = modes_of(model, modal)
     springs = model.element_springs()
-    rows = model.element_operator(springs) if springs else None
+    from herringbone.model.element_layout import element_rows
+
+    rows = element_rows(model, springs)[1] if springs else None  # summed per slot
     c = model.damping_matrix(modes)
     if method == "modal":
         basis = ModalBasis(model, modes, c)

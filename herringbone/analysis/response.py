@@ -32,6 +32,7 @@ from herringbone.errors import ArrangementNote, ConfigError
 from herringbone.geometry import sun_ring_phase
 from herringbone.model.assembly import Model
 from herringbone.model.element_forces import ELEMENT_CATEGORIES
+from herringbone.model.element_layout import element_rows
 from herringbone.model.loads import dynamic_factor_load
 from herringbone.results.metadata import run_metadata
 from herringbone.results.peaks import set_peaks
@@ -266,7 +267,7 @@ def forced_response(
     te = transmission_error(model, stagger=stagger)
     check_sweep_memory(model, f.size, te.harmonics.size)
     springs = model.element_springs() if element_forces else []
-    rows = model.element_operator(springs) if springs else None
+    rows = element_rows(model, springs)[1] if springs else None  # summed per slot
     need_modes = method == "modal" or peaks or model.gear_set.damping.model == "modal"
     modes = modes_of(model, modal) if need_modes or (f == 0).any() else None
     if method == "modal":
@@ -285,12 +286,12 @@ def forced_response(
 def _with_element_forces(ds, model, springs, extra, harmonics):
     """``ds`` with ``element_force`` (dynamic), ``element_force_static`` and the exact peak."""
     from herringbone.analysis.element_loads import periodic_element_forces, static_element_forces
-    from herringbone.model.element_layout import element_layout
     from herringbone.results.element_force import add_element_forces
 
-    static = static_element_forces(model, model.element_operator(springs))
+    layout, rows = element_rows(model, springs)
+    static = static_element_forces(model, rows)
     dynamic, peak = periodic_element_forces(extra, harmonics, static)
-    return add_element_forces(ds, element_layout(model, springs), dynamic, static, peak)
+    return add_element_forces(ds, layout, dynamic, static, peak)
 
 
 def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, stagger, analysis,

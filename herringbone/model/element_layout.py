@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["COMPONENTS", "COMPONENT_UNITS", "ElementLayout", "element_layout"]
+__all__ = ["COMPONENTS", "COMPONENT_UNITS", "ElementLayout", "element_layout", "element_rows"]
 
 COMPONENTS = ("F_1", "F_2", "F_z", "M_1", "M_2", "M_z")
 COMPONENT_UNITS = ("N", "N", "N", "N m", "N m", "N m")
@@ -38,28 +38,41 @@ _GROUP_SLOTS = {"translational": (0, 1), "axial": (2,), "tilting": (3, 4), "tors
 
 @dataclass(frozen=True)
 class ElementLayout:
-    """Element names and the (element, component) slot of every stacked operator row.
+    """Element names, the (element, component) slots, and which slot each operator row feeds.
+
+    Parallel springs on one slot (the supports of an elastic ring averaged over a turning
+    carrier's rim turns put several rows on each rim node and direction) add: their forces are
+    summed (:meth:`combine`) before any maximum is taken.
 
     Attributes
     ----------
     names : tuple of str, shape (element,)
     frames : tuple of str, shape (element,)
         ``"fixed x, y"`` or ``"radial, tangential"``.
-    element : ndarray of int, shape (row,)
-    component : ndarray of int, shape (row,)
+    element : ndarray of int, shape (slot,)
+    component : ndarray of int, shape (slot,)
+    row_slot : ndarray of int, shape (row,)
+        The slot of every stacked operator row.
     """
 
     names: tuple
     frames: tuple
     element: np.ndarray
     component: np.ndarray
+    row_slot: np.ndarray
+
+    def combine(self, rows: np.ndarray) -> np.ndarray:
+        """Stacked operator rows (row, dof) summed per slot, (slot, dof)."""
+        out = np.zeros((self.element.size,) + rows.shape[1:], dtype=rows.dtype)
+        np.add.at(out, self.row_slot, rows)
+        return out
 
     def component_names(self) -> np.ndarray:
         """Component names in each element's frame, shape (element, component)."""
         return np.array([list(_FIXED if f.startswith("fixed") else _LOCAL) for f in self.frames])
 
     def scatter(self, rows: np.ndarray, fill: float = np.nan) -> np.ndarray:
-        """``(..., row)`` values to ``(..., element, component)``, ``fill`` where absent."""
+        """``(..., slot)`` values to ``(..., element, component)``, ``fill`` where absent."""
         rows = np.asarray(rows)
         out = np.full(rows.shape[:-1] + (len(self.names), len(COMPONENTS)), fill,
                       dtype=np.result_type(rows.dtype, np.float64))
@@ -96,14 +109,15 @@ def element_layout(model, springs) -> ElementLayout:
     """The layout of ``model``'s ``springs`` as stacked by ``element_operator``."""
     names: list[str] = []
     frames: list[str] = []
-    element, component = [], []
+    slot_of: dict[tuple[int, int], int] = {}  # (element, component) -> slot
+    row_slot = []
 
-    def place(name, frame, slot):
+    def place(name, frame, component):
         if name not in names:
             names.append(name)
             frames.append(frame)
-        element.append(names.index(name))
-        component.append(slot)
+        key = (names.index(name), component)
+        row_slot.append(slot_of.setdefault(key, len(slot_of)))
 
     for spring in springs:
         ring = getattr(model, "ring", None)
@@ -117,5 +131,14 @@ def element_layout(model, springs) -> ElementLayout:
             raise ValueError(f"{spring.label}: {len(spring.k)} rows for group {spring.group!r}")
         for slot in slots:
             place(name, frame, slot)
-    return ElementLayout(tuple(names), tuple(frames), np.array(element, dtype=int),
-                         np.array(component, dtype=int))
+    keys = sorted(slot_of, key=slot_of.get)
+    return ElementLayout(tuple(names), tuple(frames), np.array([e for e, _ in keys], dtype=int),
+                         np.array([c for _, c in keys], dtype=int),
+                         np.array(row_slot, dtype=int))
+
+
+def element_rows(model, springs) -> tuple[ElementLayout, np.ndarray]:
+    """The layout of ``springs`` and their force operator per slot, (slot, dof): the rows
+    ``diag(k) B`` of :meth:`Model.element_operator`, parallel springs summed."""
+    layout = element_layout(model, springs)
+    return layout, layout.combine(model.element_operator(springs))

@@ -146,3 +146,29 @@ def test_single_sided_bearings_have_no_side():
     model = build_model(variant({"kind": "single-helical"}))
     names = element_layout(model, model.element_springs()).names
     assert "bearing p1" in names and not any(n.endswith((" L", " R")) for n in names)
+
+
+@pytest.mark.slow
+def test_averaged_ring_supports_of_a_turning_carrier_add_up_to_the_ring_torque():
+    """Elastic ring held by supports averaged over the rim's turns (turning carrier): the
+    parallel support rows on each rim node are summed per slot, and the static tangential
+    support forces times the support radius carry the ring torque T Z_r / Z_s."""
+    from herringbone.analysis.element_loads import static_element_forces
+    from herringbone.api import build_model, load_gear_set
+    from herringbone.model.element_layout import element_rows
+
+    model = build_model(load_gear_set("example:sondkar2012_thin_ring_planetary"))
+    springs = model.element_springs()
+    layout, rows = element_rows(model, springs)
+    assert rows.shape[0] < model.element_operator(springs).shape[0]  # parallel rows summed
+    assert len(set(zip(layout.element, layout.component, strict=True))) == layout.element.size
+    static = static_element_forces(model, rows)
+    ring = {i for i, n in enumerate(layout.names) if n.startswith("support ring s")}
+    tangential = [static[k] for k in range(layout.element.size)
+                  if layout.element[k] in ring and layout.component[k] == 1]
+    node = int(np.flatnonzero(model.ring.supports[0][2][0])[0]) // 6
+    radius = float(np.linalg.norm(model.ring.nodes[node].position[:2]))
+    gs = model.gear_set
+    expected = gs.operating.input_torque * gs.ring.teeth / gs.sun.teeth
+    assert len(tangential) > 8 and abs(sum(tangential)) * radius == pytest.approx(expected,
+                                                                                 rel=1e-9)

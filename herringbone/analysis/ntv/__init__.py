@@ -33,6 +33,7 @@ from herringbone.analysis.ntv.periodic import N_HISTORY, PeriodicState
 from herringbone.errors import ConfigError
 from herringbone.geometry import mesh_helix_angle, sun_ring_phase
 from herringbone.model.assembly import Model
+from herringbone.model.element_layout import element_rows
 from herringbone.results.metadata import damping_text, run_metadata
 from herringbone.results.ntv import NtvResult, ntv_dataset
 from herringbone.results.peaks import set_peaks
@@ -172,7 +173,7 @@ def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
                         gyroscopic=gyroscopic)
     # Planet-bearing and support springs, as in the LTI response (``element_force``).
     springs = model.element_springs()
-    rows = model.element_operator(springs) if springs else None
+    rows = element_rows(model, springs)[1] if springs else None  # summed per slot
     fallback = np.zeros(f.size, dtype=bool)
     if method == "hb":
         from herringbone.analysis.ntv.harmonic_balance import Receptance, hb_sweep
@@ -277,7 +278,8 @@ def _dataset(system: NtvSystem, f, states: list[PeriodicState], method, fallback
         "mesh_force_time": stack([s.history() for s in states]),
         "element_max": stack([s.element_max for s in states]) if springs else None,
         # The static element loads of the NTV's own static solution (mean stiffness).
-        "element_static": model.element_operator(springs) @ system.static_q if springs else None,
+        "element_static": (element_rows(model, springs)[1] @ system.static_q
+                           if springs else None),
     }
     load = float(np.mean(system.static_load))
     # K_D divides by the normal load or, by `conventions`, the transverse one (Eq. 2.31).
