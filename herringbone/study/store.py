@@ -386,6 +386,19 @@ def _index_record(ds: xr.Dataset) -> dict:
     }
 
 
+def _base_metadata(base, study) -> dict:
+    """The run metadata of the study's base gear set (empty when the base alone is invalid)."""
+    from herringbone.config.io import load_gear_set
+    from herringbone.errors import HerringboneError
+    from herringbone.study.compute import case_metadata
+
+    try:
+        meta = case_metadata(load_gear_set(base), study.analyses)
+    except (HerringboneError, TypeError, ValueError):
+        return {}
+    return {**meta, "analysis": f"design study {study.name} (base gear set)"}
+
+
 def open_study(path: str | Path) -> xr.Dataset:
     """The study's metrics by case, with parameter coordinates.
 
@@ -453,6 +466,11 @@ def open_study(path: str | Path) -> xr.Dataset:
         elapsed_s=("case", elapsed),
     )
     ds = xr.Dataset(data, coords=coords)
+    # Ids count from 0 (cases/case-000000.nc); a person reads case numbers, from 1.
+    ds["case"].attrs["long_name"] = ("case id, from 0 as in the case files "
+                                     "cases/case-NNNNNN.nc (case_number = case + 1)")
+    ds = ds.assign_coords(case_number=("case", np.arange(n) + 1, {
+        "long_name": "case number as the reports and tables print it, from 1"}))
     for name in names:
         if units.get(name):
             ds[name].attrs["units"] = units[name]
@@ -467,4 +485,5 @@ def open_study(path: str | Path) -> xr.Dataset:
         parameters=json.dumps([p.label for p in study.parameters]),
         store=str(store.path),
     )
+    ds.attrs.update(_base_metadata(meta.get("base"), study))
     return ds
