@@ -288,6 +288,10 @@ class ElasticRing:
         return np.tensordot(self.T, q_ring, axes=1)
 
 
+#: Thinnest rim accepted, in normal modules (a backup ratio of about 0.2 tooth heights).
+MIN_RIM_MODULES = 0.5
+
+
 def _rim_dimensions(gear_set: GearSet, geometry: Geometry) -> tuple[float, float, float]:
     """Centroid radius, radial thickness and axial width of one rim."""
     el = gear_set.ring.elastic
@@ -300,6 +304,16 @@ def _rim_dimensions(gear_set: GearSet, geometry: Geometry) -> tuple[float, float
         t = ring_outer_radius(gear_set, geometry) - root
         if t <= 0:
             raise ConfigError("ring.outer_diameter", "must exceed the ring's root diameter")
+    module = gear_set.teeth.normal_module
+    if t < MIN_RIM_MODULES * module:
+        # a rim must carry the teeth: backup ratios (rim / tooth height) of thin aerospace
+        # rings run 0.5-1.5, i.e. about 1-3.4 normal modules
+        field_name = "ring.elastic.rim_thickness" if el.rim_thickness is not None \
+            else "ring.outer_diameter"
+        raise ConfigError(
+            field_name, f"a rim of {t * 1e3:.4g} mm is under {MIN_RIM_MODULES:g} normal "
+            f"modules ({MIN_RIM_MODULES * module * 1e3:.4g} mm): too thin to carry the teeth",
+        )
     width = el.rim_width if el.rim_width is not None else gear_set.teeth.face_width
     return root + t / 2, t, width
 

@@ -64,6 +64,7 @@ def test_no_gap_between_rims(example):
         ('reduction = "guyan"', "ring.elastic.reduction"),
         ("elements = 4", "ring.elastic.elements"),
         ('rim_thickness = "0 mm"', "ring.elastic.rim_thickness"),
+        ('rim_thickness = "1 nm"', "ring.elastic.rim_thickness"),  # named, not a free-body note
     ],
 )
 def test_cli_bad_fields_one_line_exit_2(tmp_path, capsys, extra, field):
