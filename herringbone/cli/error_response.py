@@ -18,6 +18,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 
 @app.command("error-response")
@@ -81,6 +82,8 @@ def error_response_command(
         typer.echo(f"warning: the periodic solve did not converge at {len(bad)} mesh "
                    f"frequencies (first {bad[0]:g} Hz; teeth separate there): those points "
                    "are flagged converged = false", err=True)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        model, analysis="manufacturing-error response", method=mesh_model, torque=torque_nm,
+        speed="the input speed follows each mesh frequency (error orders are shaft orders)"))
     if plot is not None:
         save_figure(result.plot(), plot)

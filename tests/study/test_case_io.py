@@ -91,6 +91,27 @@ def test_generated_cases_round_trip_exactly(tmp_path_factory, values, text, scal
     xr.testing.assert_identical(read_case_file(path), ds)
 
 
+def test_worker_encoding_is_the_file_the_driver_would_write(tmp_path):
+    """encode_case (in a worker) gives byte for byte the netCDF-3 file of write_case_file; a
+    case netCDF-3 cannot hold travels as the dataset and is written as netCDF-4."""
+    from herringbone.study.case_io import encode_case, write_encoded
+
+    ds = _case()
+    write_case_file(ds, tmp_path / "driver.nc")
+    encoded = encode_case(ds)
+    assert encoded.data is not None and encoded.dataset is None
+    assert encoded.attrs == ds.attrs
+    assert encoded.data == (tmp_path / "driver.nc").read_bytes()
+    assert write_encoded(encoded, tmp_path / "worker.nc") == "scipy"
+    assert read_case_file(tmp_path / "worker.nc").identical(ds)
+    ints = _case(count=("mode", np.array([1, 2, 3])))
+    encoded = encode_case(ints)
+    assert encoded.data is None and encoded.dataset is ints
+    assert write_encoded(encoded, tmp_path / "ints.nc") == "h5netcdf"
+    assert _magic(tmp_path / "ints.nc") == HDF5_MAGIC
+    assert read_case_file(tmp_path / "ints.nc").identical(ints)
+
+
 @pytest.mark.parametrize("where", ["attr", "variable"])
 def test_text_with_a_nul_character_is_refused_in_one_line(tmp_path, where):
     """HDF5 strings cannot hold NUL: the writer names the text instead of failing in h5py.

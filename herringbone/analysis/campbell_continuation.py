@@ -1,0 +1,334 @@
+"""Continuation in speed of the undamped Campbell branches of one block (``method="continuation"``).
+
+Undamped, each symmetry block is ``y' = S(W) y`` with ``S = [[0, L^T], [-L, -W g]]`` real
+skew-symmetric, ``K(W) = Omega^2 + W^2 k2 = L L^T`` (``L = Omega`` with the carrier held) and
+``y = [L^T eta; eta']``. ``H = i S`` is Hermitian: the positive-frequency branches are the
+eigenvectors ``x_k`` with ``H x_k = -omega_k x_k``; their conjugates carry ``+omega_k``.
+
+The first speed is a full block solve
+(:func:`~herringbone.analysis.campbell_sweep.solve_speed`, degenerate pairs split as in the
+reference). At every later speed the branch vectors ``X`` of the previous speeds are
+extrapolated linearly, orthonormalised, and refined by perturbation iterations in their own
+basis: with ``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order
+corrections ``x_k += sum_j B_jk / (mu_k - mu_j) x_j + N_jk / (mu_k - omega_j) conj(x_j)``
+converge quadratically, and the eigenvalue is the Rayleigh quotient plus its second-order
+term. A step is accepted when that second-order term is below ``EIG_RTOL`` and the vector
+correction below ``VEC_TOL``. This is a Rayleigh-quotient (inverse-iteration-like) refinement
+done for all branches at once with matrix products instead of one factorisation per branch.
+
+Gap test: where a coupling is not small against its frequency gap
+(``|B_jk| > GAP_RATIO |omega_j - omega_k|``), the branches come close (a crossing or a
+veering inside the block): that cluster is solved exactly in its subspace (Rayleigh-Ritz,
+a small Hermitian eigensolve) and its vectors are assigned to its branches with the cost of
+:func:`~herringbone.analysis.tracking.track` (``1 - MAC`` plus the relative miss of the linear
+frequency predictor). A step that does not converge in ``MAX_ITER`` iterations is solved in
+full and assigned the same way. Exactly degenerate pairs that do not split (couplings at
+round-off, ``COUPLING_FLOOR``) keep their vectors, as the tracker's cluster alignment does.
+
+All blocks are advanced together: each is padded to the largest block with decoupled modes
+above its spectrum (exact eigenvectors, zero couplings, dropped from the results) and the
+iterations run on stacked arrays, so the Python overhead is paid once per speed.
+
+A turning carrier whose ``K(W)`` is not positive definite somewhere in the sweep (divergence)
+and the damped problem are not Hermitian: such blocks come back ``None`` and the caller uses
+the per-speed solve for them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.sparse.csgraph import connected_components
+
+from herringbone.analysis.campbell_sweep import branch_arrays, rest_derivative, solve_speed
+from herringbone.analysis.complex_modes import ModalBasis
+from herringbone.analysis.tracking import FREQUENCY_WEIGHT, mac
+
+GAP_RATIO = 0.1  # coupling / frequency gap above which two branches are "close"
+COUPLING_FLOOR = 1e-13  # couplings below this times the largest frequency are round-off
+EIG_RTOL = 1e-9  # accepted second-order eigenvalue term, relative to the frequency (the
+#                   third-order rest is about VEC_TOL times smaller)
+VEC_TOL = 1e-4  # accepted first-order vector correction (the result is then ~VEC_TOL^2)
+MAX_ITER = 8
+
+
+def _swap(a: np.ndarray) -> np.ndarray:
+    return np.swapaxes(a, -1, -2)
+
+
+def _real(x: np.ndarray) -> np.ndarray:
+    """``[Re x, Im x]`` along the last axis."""
+    return np.concatenate([x.real, x.imag], axis=-1)
+
+
+def _complex(ab: np.ndarray) -> np.ndarray:
+    m = ab.shape[-1] // 2
+    return ab[..., :m] + 1j * ab[..., m:]
+
+
+class _Stack:
+    """The blocks ``indices`` padded to one size ``M`` and stacked (block first).
+
+    ``x = [L^T eta; eta']`` of each block in rows ``[0, M)`` and ``[M, 2 M)``; the padding
+    modes sit above the block's spectrum, uncoupled.
+    """
+
+    def __init__(self, basis: ModalBasis, indices: list[int], speeds: np.ndarray):
+        self.indices = indices
+        self.sizes = [basis.blocks[i].size for i in indices]
+        nb, size = len(indices), max(self.sizes)
+        self.size = size
+        self.om = np.empty((nb, size))
+        self.g = np.zeros((nb, size, size))
+        k2 = np.zeros((nb, size, size))
+        for j, i in enumerate(indices):
+            b = basis.blocks[i]
+            m = b.size
+            self.om[j, :m] = basis.omega[b]
+            self.om[j, m:] = basis.omega[b].max() * (1.5 + 0.01 * np.arange(size - m))
+            self.g[j, :m, :m] = basis.g[np.ix_(b, b)]
+            k2[j, :m, :m] = basis.k2[np.ix_(b, b)]
+        self.lt = self.lt_inv = None
+        if basis.turning:  # L^T(W) and its inverse at every speed, (step, block, M, M)
+            k = np.eye(size) * self.om[None, :, None, :] ** 2 + (
+                speeds[:, None, None, None] ** 2 * k2[None])
+            self.lt = _swap(np.linalg.cholesky(k))
+            self.lt_inv = np.linalg.inv(self.lt)
+
+    def frame(self, s: int, j=slice(None)):
+        """``(L^T, L^-T)`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
+        return None if self.lt is None else (self.lt[s, j], self.lt_inv[s, j])
+
+    def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
+        """``S(W) [a b]`` for real ``ab`` (block, 2 M, k), using the structure of ``S``."""
+        n = self.size
+        top, bot = ab[:, :n], ab[:, n:]
+        gyro = w * (self.g @ bot)
+        if lt is None:
+            om = self.om[:, :, None]
+            return np.concatenate([om * bot, -om * top - gyro], axis=1)
+        return np.concatenate([lt[0] @ bot, -(_swap(lt[0]) @ top) - gyro], axis=1)
+
+    def to_x(self, y: np.ndarray, lt) -> np.ndarray:
+        """Rest energy coordinates ``[Omega eta; eta']`` (block, 2 M, k) to ``x``."""
+        if lt is None:
+            return y
+        n = self.size
+        return np.concatenate([lt[0] @ (y[:, :n] / self.om[:, :, None]), y[:, n:]], axis=1)
+
+    def to_rest(self, x: np.ndarray, lt, j=slice(None)) -> np.ndarray:
+        """``x`` (block, 2 M, k) to unit vectors in the rest energy coordinates."""
+        if lt is not None:
+            n = self.size
+            x = np.concatenate([self.om[j, :, None] * (lt[1] @ x[:, :n]), x[:, n:]], axis=1)
+        return x / np.linalg.norm(x, axis=1, keepdims=True)
+
+    def pad(self, j: int, y: np.ndarray) -> np.ndarray:
+        """Block ``j``'s (2 m, m) rest vectors into (2 M, M), the padding modes' own added."""
+        n, m = self.size, self.sizes[j]
+        out = np.zeros((2 * n, n), dtype=complex)
+        out[:m, :m], out[n:n + m, :m] = y[:m], y[m:]
+        k = np.arange(m, n)
+        out[k, k], out[n + k, k] = 1 / np.sqrt(2), 1j / np.sqrt(2)  # S y = i omega y
+        return out
+
+    def unpad(self, j: int, y: np.ndarray) -> np.ndarray:
+        """(..., 2 M, M) to block ``j``'s (..., 2 m, m)."""
+        n, m = self.size, self.sizes[j]
+        return np.concatenate([y[..., :m, :m], y[..., n:n + m, :m]], axis=-2)
+
+
+def _orthonormal(ab: np.ndarray) -> np.ndarray:
+    """Make ``[x, conj(x)]`` orthonormal (``x^H x = I``, ``x^T x = 0``), ``ab = [Re x, Im x]``.
+
+    That is ``sqrt 2 ab`` orthogonal. Newton-Schulz steps ``ab (3/2 - ab^T ab)`` (products
+    only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
+    """
+    eye = np.eye(ab.shape[-1])
+    gram = _swap(ab) @ ab
+    err = np.abs(2.0 * gram - eye).max()
+    if err > 1e-2:
+        return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
+    while True:
+        ab = ab @ (1.5 * eye - gram)
+        err = err * err
+        if err < 1e-15:
+            return ab
+        gram = _swap(ab) @ ab
+
+
+def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
+    """Column of ``new`` for each previous branch: the cost of ``track``."""
+    scale = np.maximum(np.abs(f_pred), 1e-300)[:, None]
+    cost = (1.0 - mac(prev_rest, new_rest)) + FREQUENCY_WEIGHT * np.abs(
+        f_new[None, :] - f_pred[:, None]) / scale
+    rows, cols = linear_sum_assignment(cost)
+    return cols[np.argsort(rows)]
+
+
+def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
+    """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does."""
+    x = _complex(ab)
+    for j in np.flatnonzero(close.any(axis=(1, 2))):
+        cj = close[j]
+        _, label = connected_components(cj | cj.T, directed=False)
+        for lab in np.unique(label[cj.any(axis=0) | cj.any(axis=1)]):
+            c = np.flatnonzero(label == lab)
+            val, vec = np.linalg.eigh(b[j][np.ix_(c, c)])
+            new = x[j][:, c] @ vec
+            rest = st.to_rest(new[None], st.frame(s, slice(j, j + 1)), slice(j, j + 1))[0]
+            pick = _assign(prev_rest[j][:, c], rest, -val / (2 * np.pi), f_pred[j, c])
+            x[j][:, c] = new[:, pick]
+    return _orthonormal(_real(x))
+
+
+def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
+    """Perturbation iterations at one speed from orthonormal ``ab = [Re x, Im x]``.
+
+    Returns (omega (block, M), x (block, 2 M, M)) or None when not converged.
+    """
+    n = st.size
+    lt = st.frame(s)
+    eye = np.eye(n)
+    diag = np.arange(n)
+    for _ in range(MAX_ITER):
+        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M)
+        taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
+        b = 1j * ((taa + tbb) + 1j * (tab - tba))  # x^H H x, H = i S, x = a + i b
+        cpl = 1j * ((taa - tbb) + 1j * (tab + tba))  # x^T H x: coupling to the conjugates
+        mu = b[:, diag, diag].real.copy()
+        omega = -mu
+        floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
+        off = b.copy()
+        off[:, diag, diag] = 0.0
+        gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
+        big = np.abs(off) > floor
+        close = big & (np.abs(off) > GAP_RATIO * np.abs(gap))
+        if close.any():  # branches come close: solve each cluster in its subspace
+            ab = _solve_close(st, s, ab, b, close, prev_rest, f_pred)
+            continue
+        c_pp = np.where(big, off, 0.0) / np.where(big, gap, 1.0)
+        conj_gap = mu[:, None, :] - omega[:, :, None]  # conjugates at +omega_j
+        d_np = cpl / conj_gap
+        second = np.sum(np.abs(c_pp) ** 2 * gap, axis=1) + np.sum(
+            np.abs(d_np) ** 2 * conj_gap, axis=1)
+        step = max(np.abs(c_pp).max(), np.abs(d_np).max())
+        # x <- x (I + C) + conj(x) D, in real form.
+        cr, ci, dr, di = c_pp.real, c_pp.imag, d_np.real, d_np.imag
+        rot = np.concatenate([np.concatenate([eye + cr + dr, ci + di], axis=2),
+                              np.concatenate([di - ci, eye + cr - dr], axis=2)], axis=1)
+        ab = ab @ rot
+        if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step <= VEC_TOL:
+            # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
+            return -(mu + second), _complex(ab)
+        ab = _orthonormal(ab)
+    return None
+
+
+def _slopes(basis: ModalBasis, index: int, w, omega, y) -> np.ndarray:
+    """``d omega / dW`` (step, branch) of unit rest-coordinate vectors ``y`` (step, 2 m, m)."""
+    b = basis.blocks[index]
+    m = b.size
+    g = basis.g[np.ix_(b, b)]
+    if not basis.turning:  # -2 u^T g v for y_2 = u + i v (g skew), as the reference
+        u, v = y[:, m:].real, y[:, m:].imag
+        return -2 * np.sum(u * (g @ v), axis=1)
+    eta = y[:, :m] / basis.omega[b][None, :, None]
+    lam = 1j * omega
+    p, q = eta.real, eta.imag
+    k2 = basis.k2[np.ix_(b, b)]
+    eg = 2j * np.sum(p * (g @ q), axis=1)  # eta^H g eta, g skew
+    ek = np.sum(p * (k2 @ p) + q * (k2 @ q), axis=1)  # eta^H k2 eta, k2 symmetric
+    num = eg * lam + 2 * w[:, None] * ek
+    den = 2 * lam * np.sum(np.abs(eta) ** 2, axis=1) + w[:, None] * eg
+    return (-num / den).imag
+
+
+def _positive_definite(basis: ModalBasis, index: int, speeds: np.ndarray) -> bool:
+    """``K(W) = Omega^2 + W^2 k2`` positive definite at every speed (always, carrier held)."""
+    if not basis.turning:
+        return True
+    b = basis.blocks[index]
+    k = np.diag(basis.omega[b] ** 2) + speeds[:, None, None] ** 2 * basis.k2[np.ix_(b, b)]
+    try:
+        np.linalg.cholesky(k)
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> list:
+    """Tracked branches of every block by continuation in speed (see the module docstring).
+
+    Parameters
+    ----------
+    basis : ModalBasis
+    speeds : ndarray, shape (step,)
+        Signed input speeds, rad/s, increasing.
+    on_step : callable, optional
+        Called once per (block, speed).
+
+    Returns
+    -------
+    list of dict or None, one per block
+        As :func:`~herringbone.analysis.campbell_sweep.block_sweep`; ``None`` for a block
+        whose problem is not Hermitian somewhere (damped, or ``K(W)`` not positive definite).
+    """
+    count = len(basis.blocks)
+    indices = [] if basis.damped else [
+        i for i in range(count) if _positive_definite(basis, i, speeds)]
+    out = [None] * count
+    if not indices:
+        return out
+    st = _Stack(basis, indices, speeds)
+    nb, n, steps = len(indices), st.size, speeds.size
+    d_a = [rest_derivative(basis, i) for i in indices]
+    omega = np.empty((steps, nb, n))
+    rest = np.empty((steps, nb, 2 * n, n), dtype=complex)
+    slope0 = []
+    for j, i in enumerate(indices):
+        lam, y, sl = solve_speed(basis, i, speeds[0], True, d_a[j])
+        omega[0, j] = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]])
+        rest[0, j] = st.pad(j, y)
+        slope0.append(sl)
+    tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
+    tick()
+    for s in range(1, steps):
+        pred, f_pred = rest[s - 1], omega[s - 1] / (2 * np.pi)
+        if s >= 2:
+            rho = (speeds[s] - speeds[s - 1]) / (speeds[s - 1] - speeds[s - 2])
+            pred = pred + rho * (rest[s - 1] - rest[s - 2])
+            f_pred = f_pred + rho * (omega[s - 1] - omega[s - 2]) / (2 * np.pi)
+        ab = _orthonormal(_real(st.to_x(pred, st.frame(s))))
+        done = _refine(st, s, speeds[s], ab, rest[s - 1], f_pred)
+        if done is None:  # no convergence: full solves, assigned as the tracker does
+            y = np.empty_like(rest[s])
+            for j, i in enumerate(indices):
+                lam, yj, _ = solve_speed(basis, i, speeds[s], False, d_a[j])
+                full = st.pad(j, yj)
+                f_new = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]]) / (2 * np.pi)
+                pick = _assign(rest[s - 1, j], full, f_new, f_pred[j])
+                omega[s, j], y[j] = 2 * np.pi * f_new[pick], full[:, pick]
+        else:
+            omega[s], y = done[0], st.to_rest(done[1], st.frame(s))
+        # Keep the phase of each branch continuous (for the linear predictor).
+        p = np.sum(rest[s - 1].conj() * y, axis=1, keepdims=True)
+        rest[s] = y * np.where(np.abs(p) > 0, p.conj() / np.maximum(np.abs(p), 1e-300), 1.0)
+        tick()
+    for j, i in enumerate(indices):
+        m = st.sizes[j]
+        y, om = st.unpad(j, rest[:, j]), omega[:, j, :m]
+        slope = _slopes(basis, i, speeds, om, y)
+        slope[0] = slope0[j]
+        macs = np.abs(np.sum(y[:-1].conj() * y[1:], axis=1)) ** 2
+        out[i] = branch_arrays(basis, i, 1j * om, slope, y[0], macs.min(axis=0, initial=1.0))
+    return out
+
+
+def continuation_sweep(basis: ModalBasis, index: int, speeds: np.ndarray, on_step=None):
+    """:func:`continuation_blocks` of block ``index`` alone (dict, or None)."""
+    one = object.__new__(ModalBasis)
+    one.__dict__.update(basis.__dict__)
+    one.__dict__.pop("_structure", None)  # cached per block
+    one.blocks = [basis.blocks[index]]
+    return continuation_blocks(one, speeds, on_step)[0]
