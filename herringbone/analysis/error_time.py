@@ -21,7 +21,7 @@ Implicit Newmark, average acceleration (trapezoidal, energy conserving, second o
     ``u = a + G n(u)``,   ``G = Phi_l S^-1 Phi_l^T + R_hi``,  ``a = u_s + Phi_l eta_pred``
 
 solved exactly by an active-set iteration: for the contact flags ``h`` of the guess,
-``(I - G diag(kbar - k h)) u = a - G (k h e)``; the flags are recomputed from ``u`` until they
+``(I - G diag(kbar - k h)) u = a + G (k h e)``; the flags are recomputed from ``u`` until they
 repeat (a 16 x 16 solve per try: ``k(t)`` changes every step, so there is no factorisation to
 reuse; the solve costs less than looking one up).
 
@@ -141,7 +141,7 @@ class NewmarkSolver:
                 a = p.torque_deflection + predict @ z  # u of the Newmark history alone
                 for _ in range(MAX_ACTIVE_SET):
                     kh = kt * h
-                    u = np.linalg.solve(eye - g * (kbar - kh), a - g @ (kh * et))
+                    u = np.linalg.solve(eye - g * (kbar - kh), a + g @ (kh * et))
                     h_new = u - et > 0
                     if (h_new == h).all():
                         break
