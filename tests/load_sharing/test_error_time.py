@@ -50,3 +50,44 @@ def test_mean_and_mesh_harmonic_agree_with_the_harmonic_balance(in_contact):
     line = problem.period  # harmonic n = L: the mesh frequency
     np.testing.assert_allclose(timed.state.force[line], hb.force[line], rtol=0,
                                atol=1e-3 * np.abs(hb.force[line]).max())
+
+
+@pytest.mark.slow
+def test_separated_case_integration_and_harmonic_balance_agree():
+    """Planet-1 runout 90 um at 667 N m, 1 kHz: ~10 % of the period open on planet 1. The
+    harmonic balance does not converge from the superposition start; from the integrated
+    state it does, and the two agree on the dynamic planet loads within the truncation error
+    of the harmonic balance, measured on the integrated solution itself (the force law applied
+    to its deflection truncated to H harmonics), plus the time-step error (1e-4 of the peak)."""
+    from herringbone.analysis.error_periodic import synthesis
+
+    gs = variant({"errors": {"planets": [{"planet": 1, "runout": "90 um"}]}})
+    system = static_contact_system(gs)
+    model = system.model
+    h = error_harmonics(model, gs.errors)
+    mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
+    problem = periodic_problem(model, system, h, mu, _stiffness_kappa(model, None, TORQUE),
+                               TORQUE, 4)
+    rec = _dynamic_system(gs).receptance
+    n = np.arange(1, problem.size + 1)
+    r, _ = rec.batch(2 * np.pi * F_MESH * n / problem.period, np.zeros((1, model.dofs.size)))
+    solver = PeriodicSolver(problem, np.concatenate([problem.compliance[None], r]))
+    first = solver.solve()
+    timed = NewmarkSolver(problem, rec, F_MESH).integrate(first.drive)
+    assert timed.converged and timed.state.separation.max() > 0.05
+    assert (timed.state.force_samples >= 0).all()
+    hb = solver.solve(timed.state.deflection)
+    assert hb.converged
+    rows = system.planet_rows
+    load_ti, load_hb = timed.state.force_samples @ rows.T, hb.force_samples @ rows.T
+    k, e = problem.samples()
+    truncated = synthesis(timed.state.deflection, problem.n_time)
+    load_tr = np.where(truncated > e, k * (truncated - e), 0.0) @ rows.T
+    truncation = np.abs(load_tr - load_ti).max()
+    peak = load_ti.max()
+    assert np.abs(load_hb - load_ti).max() <= 2 * truncation + 1e-4 * peak
+    # the mean contact forces carry the input torque: their moment on the sun is that of the
+    # static load sharing (a periodic state, to its periodicity 1e-6 and the step error)
+    moment = model.torque_vector("sun") @ model.V.T
+    static = system.solve(TORQUE, h.mean, dofs=False).mesh_force
+    np.testing.assert_allclose(moment @ timed.state.force[0].real, moment @ static, rtol=1e-5)
