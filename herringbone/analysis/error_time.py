@@ -50,7 +50,7 @@ OMEGA_DT = 4.0  # largest omega dt (the stiffest elastic mode)
 PERIODIC_TOL = 1e-6  # remaining transient / dynamic deflection amplitude
 MIN_PERIODS = 2
 MAX_PERIODS = 60
-MAX_STEPS = 600_000  # steps over all periods of one point
+MAX_STEPS = 3_000_000  # steps over all periods of one point (~30 us each)
 MAX_ACTIVE_SET = 30  # active-set tries per step
 
 
@@ -125,8 +125,15 @@ class NewmarkSolver:
         acc = -self.om2 * eta - self.c @ vel + self.vl.T @ self._n(u, 0)
         eye = np.eye(n_mesh)
         g, kbar = self.g, p.kbar
-        step, drive_z, predict = self._step_matrices()
-        z = np.concatenate([eta, vel, acc])
+        off = self.c - np.diag(np.diag(self.c))
+        diagonal = np.abs(off).max(initial=0.0) <= 1e-12 * np.abs(self.c).max(initial=1e-300)
+        if diagonal:  # modal damping: the modal recursions are elementwise
+            cd, a0, a1, b4 = np.diag(self.c), 4 / self.dt**2, 2 / self.dt, 4 / self.dt
+            sd = 1.0 / (self.om2 + a0 + a1 * cd)
+            coef_e, coef_v, sb, vl = sd * (a0 + a1 * cd), sd * (b4 + cd), self.s_inv_b, self.vl
+        else:
+            step, drive_z, predict = self._step_matrices()
+            z = np.concatenate([eta, vel, acc])
         us = np.empty((self.n_time, n_mesh))
         ns = np.empty((self.n_time, n_mesh))
         fs = np.empty((self.n_time, n_mesh))
@@ -138,7 +145,11 @@ class NewmarkSolver:
             for j in range(self.n_time):
                 jj = (j + 1) % self.n_time
                 kt, et = self.k[jj], self.e[jj]
-                a = p.torque_deflection + predict @ z  # u of the Newmark history alone
+                if diagonal:
+                    eta_pred = coef_e * eta + coef_v * vel + sd * acc
+                    a = p.torque_deflection + vl @ eta_pred
+                else:
+                    a = p.torque_deflection + predict @ z  # u of the Newmark history alone
                 for _ in range(MAX_ACTIVE_SET):
                     kh = kt * h
                     u = np.linalg.solve(eye - g * (kbar - kh), a + g @ (kh * et))
@@ -148,7 +159,14 @@ class NewmarkSolver:
                     h = h_new
                 f = np.where(h, kt * (u - et), 0.0)
                 n = kbar * u - f
-                z = step @ z + drive_z @ n
+                if diagonal:
+                    eta_new = eta_pred + sb @ n
+                    d_eta = eta_new - eta
+                    acc = a0 * d_eta - b4 * vel - acc
+                    vel = a1 * d_eta - vel
+                    eta = eta_new
+                else:
+                    z = step @ z + drive_z @ n
                 us[jj], ns[jj], fs[jj] = u, n, f
             # us holds t = dt..T (index 0 is t = T = 0 of the next period)
             amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)

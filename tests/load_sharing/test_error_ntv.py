@@ -122,9 +122,13 @@ def test_error_response_cli_ntv(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_a_separated_point_that_does_not_converge_is_flagged(tmp_path, capsys):
-    """Where teeth separate the solve as built stalls (docs/load_sharing.md): the point must
-    come back flagged with its residual above the tolerance, and the CLI must say so."""
+def test_a_separated_point_comes_back_converged_by_time_integration(tmp_path, capsys):
+    """Planet-1 runout 110 um at 667 N m, 1 kHz (about 20 % of the period open): the harmonic
+    balance stalls from the superposition start; the point is integrated in time to its
+    periodic state (docs/load_sharing.md), reported with its method and periodicity, and no
+    warning is printed."""
+    from herringbone.analysis.error_time import PERIODIC_TOL
+
     config = tmp_path / "open.toml"
     config.write_text('extends = "example:sondkar2012"\n[[errors.planets]]\nplanet = 1\n'
                       'runout = "110 um"\n')
@@ -132,8 +136,7 @@ def test_a_separated_point_that_does_not_converge_is_flagged(tmp_path, capsys):
                  "--mesh-model", "ntv", "--format", "json"]) == 0
     captured = capsys.readouterr()
     data = json.loads(captured.out)
-    assert data["contact_loss"] == [True] and max(data["separation_fraction"][0]) > 0.01
-    if not data["converged"][0]:
-        assert "did not converge" in captured.err and captured.err.count("\n") == 1
-    else:  # should it converge one day, it is a solution to the tolerance
-        assert data["newton_iterations"][0] >= 1
+    assert data["contact_loss"] == [True] and max(data["separation_fraction"][0]) > 0.1
+    assert data["converged"] == [True] and "did not converge" not in captured.err
+    assert data["method"][0] in ("time integration", "harmonic balance from time integration")
+    assert data["periodicity"][0] <= PERIODIC_TOL
