@@ -9,30 +9,35 @@ left out, modal damping matrix ``c`` of the LTI model), driven in mesh space by
 
     ``eta'' + c eta' + Omega^2 eta = Phi_V^T n``,   ``u = u_s + Phi_V eta``
 
-``Phi_V = V phi`` (mesh, mode). Modes above ``CUTOFF`` times the top harmonic of the harmonic
-balance (``H`` mesh harmonics) are kept quasi-static: their share of the deflated compliance,
-``R_0 - Phi_l Omega_l^-2 Phi_l^T``, is added to the step's mesh compliance (the stiff modes
-cannot be resolved by the step and the trapezoidal rule would keep them ringing).
+``Phi_V = V phi`` (mesh, mode): all elastic modes (the full-DOF model less its rigid rotation,
+which no mesh force excites). The damping is the modal ``c`` of the harmonic balance (not the
+time-varying Rayleigh damping of the ``ntv`` BDF solver, :mod:`herringbone.analysis.ntv.bdf`).
 
 Implicit Newmark, average acceleration (trapezoidal, energy conserving, second order), with
 ``S = Omega^2 + (2/dt) c + (4/dt^2) I``. Per step the modal update is
 ``eta = eta_pred + S^-1 Phi^T n``, so the mesh deflection obeys the small mesh-space system
 
-    ``u = a + G n(u)``,   ``G = Phi_l S^-1 Phi_l^T + R_hi``,  ``a = u_s + Phi_l eta_pred``
+    ``u = a + G n(u)``,   ``G = Phi_V S^-1 Phi_V^T``,  ``a = u_s + Phi_V eta_pred``
 
 solved exactly by an active-set iteration: for the contact flags ``h`` of the guess,
 ``(I - G diag(kbar - k h)) u = a + G (k h e)``; the flags are recomputed from ``u`` until they
 repeat (a 16 x 16 solve per try: ``k(t)`` changes every step, so there is no factorisation to
 reuse; the solve costs less than looking one up).
 
-The step is the harmonic balance's time grid refined ``REFINE`` times (the grid points
-coincide, so the two solutions compare sample by sample). Started from a harmonic-balance
-state (converged or not: it is close) mapped to the modal state at ``t = 0``, it integrates
+The step is the harmonic balance's time grid refined an integer number of times (the grid
+points coincide, so the two solutions compare sample by sample), at least ``REFINE`` and so
+that the stiffest mode has ``omega dt <= OMEGA_DT``: the trapezoidal rule is only neutrally
+stable for unresolved stiff modes, and the contact switching pumps them (a quasi-static
+treatment of the stiff modes in the springed basis was tried: it goes unstable where a mesh
+opens, because a mode held up by the mesh springs becomes a floating one). With modal damping
+the modal recursions are elementwise (about 30 us a step), otherwise dense. Started from a
+harmonic-balance state (converged or not: it is close) mapped to the modal state at ``t = 0``, it integrates
 whole periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after each
 period the largest change of ``u`` from the previous period ``d_n`` and its contraction
 ``rho = d_n / d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it must be below
 ``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and ``MAX_STEPS``)
-cap it; the state is then flagged not converged.
+cap it; the state is then flagged not converged. ``feasible`` is False where three periods
+exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
 """
 
 from __future__ import annotations

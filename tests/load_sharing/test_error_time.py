@@ -91,3 +91,22 @@ def test_separated_case_integration_and_harmonic_balance_agree():
     moment = model.torque_vector("sun") @ model.V.T
     static = system.solve(TORQUE, h.mean, dofs=False).mesh_force
     np.testing.assert_allclose(moment @ timed.state.force[0].real, moment @ static, rtol=1e-5)
+
+
+@pytest.mark.slow
+def test_the_dense_damping_path_equals_the_modal_one(in_contact):
+    """A damping matrix with (negligible, 1e-10) off-diagonal terms takes the dense step
+    matrices; the periodic state is the elementwise path's to that size."""
+    problem, hb, timed = in_contact
+    rec = _dynamic_system(variant({"errors": {"planets": [{"planet": 1,
+                                                             "runout": "20 um"}]}})).receptance
+    solver = NewmarkSolver(problem, rec, F_MESH)
+    pert = 1e-10 * np.abs(solver.c).max() * (np.ones_like(solver.c) - np.eye(solver.c.shape[0]))
+    solver.c = solver.c + pert
+    solver.s_inv = np.linalg.inv(np.diag(solver.om2 + 4 / solver.dt**2) + 2 / solver.dt * solver.c)
+    solver.s_inv_b = solver.s_inv @ solver.vl.T
+    solver.g = solver.vl @ solver.s_inv_b
+    dense = solver.integrate(hb.drive)
+    assert dense.converged
+    np.testing.assert_allclose(dense.state.force, timed.state.force, rtol=0,
+                               atol=1e-6 * np.abs(timed.state.force).max())
