@@ -32,8 +32,8 @@ treatment of the stiff modes in the springed basis was tried: it goes unstable w
 opens, because a mode held up by the mesh springs becomes a floating one). With modal damping
 the modal recursions are elementwise (about 30 us a step), otherwise dense. Started from a
 harmonic-balance state (converged or not: it is close) mapped to the modal state at
-``t = 0``, it integrates whole periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after each
-period the largest change of ``u`` from the previous period ``d_n`` and its contraction
+``t = 0``, it integrates whole periods until the measured periodicity is reached, as in
+:mod:`ntv.bdf`: after each period the largest change of ``u`` from the previous period ``d_n`` and its contraction
 ``rho = d_n / d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it must be below
 ``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and ``MAX_STEPS``)
 cap it; the state is then flagged not converged. ``feasible`` is False where three periods
