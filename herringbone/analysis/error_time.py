@@ -27,17 +27,17 @@ reuse; the solve costs less than looking one up).
 The step is the harmonic balance's time grid refined an integer number of times (the grid
 points coincide, so the two solutions compare sample by sample), at least ``REFINE`` and so
 that the stiffest mode has ``omega dt <= OMEGA_DT``: the trapezoidal rule is only neutrally
-stable for unresolved stiff modes, and the contact switching pumps them (a quasi-static
-treatment of the stiff modes in the springed basis was tried: it goes unstable where a mesh
-opens, because a mode held up by the mesh springs becomes a floating one). With modal damping
-the modal recursions are elementwise (about 30 us a step), otherwise dense. Started from a
-harmonic-balance state (converged or not: it is close) mapped to the modal state at ``t = 0``,
-it integrates whole periods until the measured periodicity is reached, as in :mod:`ntv.bdf`:
-after each period the largest change of ``u`` from the previous period ``d_n`` and its
-contraction ``rho = d_n / d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it
-must be below ``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and
-``MAX_STEPS``) cap it; the state is then flagged not converged. ``feasible`` is False where
-three periods exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
+stable for unresolved stiff modes, and the contact switching pumps them (holding the stiff
+modes quasi-static would allow longer steps; it is not done: care is needed where a mesh opens,
+since a mode held up by the mesh springs then floats). With modal damping the modal recursions
+are elementwise (about 30 us a step), otherwise dense. Started from a harmonic-balance state
+(converged or not: it is close) mapped to the modal state at ``t = 0``, it integrates whole
+periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after each period the
+largest change of ``u`` from the previous period ``d_n`` and its contraction ``rho = d_n /
+d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it must be below
+``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and ``MAX_STEPS``)
+cap it; the state is then flagged not converged. ``feasible`` is False where three periods
+exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
 """
 
 from __future__ import annotations
