@@ -110,3 +110,26 @@ def test_the_dense_damping_path_equals_the_modal_one(in_contact):
     assert dense.converged
     np.testing.assert_allclose(dense.state.force, timed.state.force, rtol=0,
                                atol=1e-6 * np.abs(timed.state.force).max())
+
+
+def test_without_stiffness_variation_the_runout_line_is_the_lti_response(in_contact):
+    """k(t) = kbar, every mesh in contact: n = kbar e, so the integrated runout line must be
+    ``R(W) kbar E`` with ``R`` the modal receptance of the harmonic balance (1e-9: the
+    trapezoidal frequency warping at 26 Hz with dt ~ 2 us is ~1e-11)."""
+    import dataclasses
+
+    problem, _, _ = in_contact
+    lti = dataclasses.replace(problem, stiffness={})
+    rec = _dynamic_system(variant({"errors": {"planets": [{"planet": 1,
+                                                             "runout": "20 um"}]}})).receptance
+    (n, amp), = lti.lines
+    w = 2 * np.pi * F_MESH * n / lti.period
+    r, _ = rec.batch(np.array([w]), np.zeros((1, rec.phi.shape[0])))
+    expected = r[0] @ (lti.kbar * amp)
+    drive = np.zeros((lti.size + 1, lti.kbar.size), dtype=complex)
+    drive[0] = lti.kbar * lti.mean_error
+    drive[n] = lti.kbar * amp
+    timed = NewmarkSolver(lti, rec, F_MESH).integrate(drive)
+    assert timed.converged
+    np.testing.assert_allclose(timed.state.deflection[n], expected, rtol=0,
+                               atol=1e-9 * np.abs(expected).max())
