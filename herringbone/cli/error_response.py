@@ -44,7 +44,9 @@ def error_response_command(
     [[[..]]] (indexed [frequency][line][mesh]), "planet_load_max_n", "dynamic_load_factor"
     ([frequency][planet]), "k_gamma_dynamic", "contact_loss" ([frequency]), ...}; with
     --mesh-model ntv also "separation_fraction" ([frequency][mesh]), "mean_mesh_force_n",
-    "newton_iterations", "converged".
+    "newton_iterations", "converged", "method" ("harmonic balance", "harmonic balance from
+    time integration" or "time integration": where teeth separate) and "periodicity" (the
+    time integration's measured periodicity, null where none ran).
     """
     from herringbone.analysis.error_response import error_response
     from herringbone.api import build_model, load_gear_set

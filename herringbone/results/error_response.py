@@ -22,7 +22,9 @@ mesh orders: ``k / Z_m`` rotation orders and their sidebands), ``mesh``, ``plane
   the solved periodic state;
 * ``ntv`` model only: ``separation_fraction`` (mesh_frequency, mesh), the fraction of the
   common period each mesh is open; ``mean_mesh_force`` (mesh_frequency, mesh), the mean
-  contact force, N; ``newton_iterations``, ``converged``, ``residual`` (mesh_frequency,).
+  contact force, N; ``newton_iterations``, ``converged``, ``residual``, ``method`` (which
+  solver gave the point) and ``periodicity`` (the time integration's, NaN where none ran)
+  (mesh_frequency,).
 
 Attributes ``mesh_model``, ``sidebands``, ``torque_nm``, ``common_period_mesh_cycles``,
 ``window_mesh_cycles``, ``sensor_member``, ``sources``, ``gear_set``.
