@@ -25,6 +25,7 @@ SAMPLES_PER_HARMONIC = 16
 NEWTON_STEPS = 3
 DELTA = (2 * np.pi / SAMPLES_PER_HARMONIC) ** 2 / 8  # sampling error bound, relative
 CHUNK_VALUES = 1 << 15  # samples per chunk (256 KiB of float64, stays in cache)
+STEP_TOL = 1e-4  # l_max |Newton step| below which the Taylor value is exact to ~1e-12
 
 
 def _waves(re_x: np.ndarray, im_x: np.ndarray, harmonics: np.ndarray, tau: np.ndarray,
@@ -51,14 +52,54 @@ def _waves(re_x: np.ndarray, im_x: np.ndarray, harmonics: np.ndarray, tau: np.nd
     return (x, dx, ddx) if derivatives else x
 
 
-def _newton(re_x, im_x, harmonics, t0, h):
-    """Refine ``t0`` (series,) to the nearby maximum of ``|x|``; returns that ``|x|``."""
+def _newton(re_x, im_x, harmonics, t0, h, steps=NEWTON_STEPS):
+    """Refine ``t0`` (series,) to the nearby maximum of ``|x|`` (within ``h``); returns ``|x|``."""
     t = t0.copy()
-    for _ in range(NEWTON_STEPS):
+    lo, hi = t0 - h, t0 + h
+    for _ in range(steps):
         _, dx, ddx = _waves(re_x, im_x, harmonics, t)
-        step = np.divide(-dx, ddx, out=np.zeros_like(dx), where=ddx != 0)
-        t = np.clip(t + step, t0 - h, t0 + h)
+        ddx[ddx == 0] = 1.0  # flat: no step (dx is zero there too, or the clip bounds it)
+        t -= dx / ddx
+        np.minimum(t, hi, out=t)
+        np.maximum(t, lo, out=t)
     return np.abs(_waves(re_x, im_x, harmonics, t, derivatives=False))
+
+
+def _refine(re_x, im_x, harmonics, t0, h, start=None):
+    """``max |x|`` near ``t0`` (series,), within ``h``; returns that ``|x|``.
+
+    One Newton step from ``start`` (default ``t0``, e.g. a parabola's vertex), then at ``t``
+    with next Newton step ``s = -x'/x''`` the stationary value
+    ``x + x' s / 2 = x - x'^2 / (2 x'')``, exact to ``O(x^(3) s^3)``: below ``STEP_TOL^3`` of
+    ``sum_l |X_l|`` where ``l_max |s| < STEP_TOL`` (round-off). The other series get the full
+    Newton steps of :func:`_newton` from ``t0``.
+    """
+    t = (t0 if start is None else start).copy()
+    _, dx, ddx = _waves(re_x, im_x, harmonics, t)
+    ddx[ddx == 0] = 1.0
+    t -= dx / ddx
+    np.clip(t, t0 - h, t0 + h, out=t)
+    x, dx, ddx = _waves(re_x, im_x, harmonics, t)
+    top = max(int(np.max(harmonics)), 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = -dx / ddx
+        done = (top * np.abs(step) < STEP_TOL) & (np.abs(t + step - t0) <= h)
+    best = np.abs(np.where(done, x + 0.5 * dx * step, x))
+    rest = np.flatnonzero(~done)
+    if rest.size:
+        best[rest] = _newton(re_x[:, rest], im_x[:, rest], harmonics, t0[rest], h)
+    return best
+
+
+def _vertex(y_left, y_mid, y_right):
+    """Offset of the parabola vertex through three equally spaced samples, in spacings.
+
+    ``y_mid`` is the largest of the three, so the offset lies in [-1/2, 1/2].
+    """
+    curvature = y_left - 2.0 * y_mid + y_right
+    step = np.zeros_like(y_mid)
+    np.divide(0.5 * (y_left - y_right), curvature, out=step, where=curvature < 0)
+    return np.clip(step, -0.5, 0.5, out=step)
 
 
 def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int = -2):
@@ -73,17 +114,18 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     -------
     ndarray
         ``amplitudes`` with ``axis`` reduced. The waveform is sampled at ``16 l_max`` points
-        per period (one real BLAS product); Newton steps on ``x'(tau) = 0`` (clipped to one
-        sample spacing) refine the largest sample and the largest sample at least a quarter
-        of the shortest wave away from it (the competing lobe; refined only where a
-        Bernstein bound on the sampling error lets it win). The result is never below
-        the sampled maximum and is the true maximum to round-off (checked against dense
-        sampling), unless a third lobe comes within the sampling error (~2 %) of the top.
+        per period (one real BLAS product); the largest sample's parabola through its two
+        neighbours starts Newton steps on ``x'(tau) = 0`` (clipped to one sample spacing),
+        and the largest sample at least a quarter of the shortest wave away from it (the
+        competing lobe) is refined too where a Bernstein bound on the sampling error lets
+        it win. The result is never below the sampled maximum and is the true maximum to
+        round-off (checked against dense sampling), unless a third lobe comes within the
+        sampling error (~2 %) of the top.
     """
     harmonics = np.asarray(harmonics)
-    x = np.moveaxis(np.asarray(amplitudes), axis, -1)
+    x = np.moveaxis(np.asarray(amplitudes, dtype=complex), axis, -1)
     shape = x.shape[:-1]
-    x = x.reshape(-1, x.shape[-1])
+    x = np.ascontiguousarray(x.reshape(-1, x.shape[-1]))
     if x.shape[0] == 0 or harmonics.size == 0:
         return np.zeros(shape)
     top = max(int(np.max(harmonics)), 1)
@@ -91,29 +133,42 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     h = 2 * np.pi / n
     tau = h * np.arange(n)
     arg = np.outer(harmonics, tau)  # (harmonic, time)
-    basis = np.vstack([np.cos(arg), -np.sin(arg)])  # (2 harmonic, time)
-    pairs = np.hstack([x.real, x.imag])  # (series, 2 harmonic)
+    # Rows interleaved (cos, -sin) per harmonic to match the (re, im) pairs of the complex
+    # layout, so the (series, 2 harmonic) real view of ``x`` needs no copy.
+    basis = np.stack([np.cos(arg), -np.sin(arg)], axis=1).reshape(-1, n)  # (2 harmonic, time)
+    pairs = x.view(float)  # (series, 2 harmonic)
     first = np.empty(x.shape[0], dtype=int)
     second = np.empty(x.shape[0], dtype=int)
     sampled = np.empty(x.shape[0])
     runner_up = np.empty(x.shape[0])
+    offset = np.empty(x.shape[0])
     # Samples closer than a quarter wave of the top harmonic belong to the same lobe.
     gap = SAMPLES_PER_HARMONIC // 4
     window = np.arange(-gap, gap + 1)
     # Chunks keep the (series, time) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
+    buffer = np.empty((min(chunk, x.shape[0]), n))
     for lo in range(0, x.shape[0], chunk):
+        part = pairs[lo : lo + chunk]
         # One real product with inner size 2 L is several times faster than a complex one.
-        wave = np.abs(pairs[lo : lo + chunk] @ basis)  # (series, time)
+        wave = buffer[: part.shape[0]]
+        np.matmul(part, basis, out=wave)
+        np.abs(wave, out=wave)  # (series, time)
         i1 = np.argmax(wave, axis=1)
         rows = np.arange(wave.shape[0])
-        sampled[lo : lo + chunk] = wave[rows, i1]
+        top_value = wave[rows, i1]
+        sampled[lo : lo + chunk] = top_value
+        offset[lo : lo + chunk] = _vertex(wave[rows, i1 - 1], top_value, wave[rows, (i1 + 1) % n])
         wave[rows[:, None], (i1[:, None] + window) % n] = -1.0  # mask the first lobe
         i2 = np.argmax(wave, axis=1)
         first[lo : lo + chunk], second[lo : lo + chunk] = i1, i2
         runner_up[lo : lo + chunk] = wave[rows, i2]
     re_x, im_x = np.ascontiguousarray(x.real.T), np.ascontiguousarray(x.imag.T)
-    best = np.maximum(sampled, _newton(re_x, im_x, harmonics, tau[first], h))
+    # The parabola's vertex starts within ~1e-3 rad of the top: after one Newton step the
+    # next is ~1e-7 rad, small enough for the Taylor value (two waveform evaluations, not
+    # four); the few others get full Newton steps from the sample.
+    t0 = tau[first]
+    best = np.maximum(sampled, _refine(re_x, im_x, harmonics, t0, h, t0 + h * offset))
     # The competing lobe needs refining only where it could win: a lobe of maximum M2 has a
     # sample within h / 2 of its top, at least M2 - DELTA max|x| (Bernstein), and
     # max|x| <= sampled / (1 - DELTA).
@@ -122,7 +177,7 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     if need.size:
         best[need] = np.maximum(
             best[need],
-            _newton(re_x[:, need], im_x[:, need], harmonics, tau[second[need]], h),
+            _refine(re_x[:, need], im_x[:, need], harmonics, tau[second[need]], h),
         )
     return best.reshape(shape)
 
