@@ -124,23 +124,33 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
     # Mesh deflections and extra rows from the same products: one (mode, mesh + row) operator.
     ops = np.vstack([phi, out_q])
     f = np.asarray(mesh_frequency_hz, dtype=float)
-    out = np.empty((f.size, len(harmonics), ops.shape[0]), dtype=complex)
+    n_out = ops.shape[0]
+    out = np.empty((f.size, len(harmonics), n_out), dtype=complex)
     for i, order in enumerate(harmonics):
         size = np.abs(forcing[i])
         live = size > PRUNE_RTOL * max(float(size.max()), 1e-300)
+        n_live = int(live.sum())
         w = 2 * np.pi * order * f[:, None]  # (mesh_frequency, 1)
         wv, zv = omega[live], zeta[live]
-        # eta = P / (w_v^2 - W^2 + 2 i zeta w_v W), in real arithmetic on contiguous arrays
-        # (two real BLAS products per output are faster than one complex-by-real product).
+        # eta = P / d, d = w_v^2 - W^2 + 2 i zeta w_v W: with 1 / d = A - i B
+        # (A = Re d / |d|^2, B = Im d / |d|^2) the per-mode P folds into the operator, so one
+        # real product [A B] @ weights gives the (re, im) pairs of Phi eta (complex layout).
         d_re = wv**2 - w**2  # (mesh_frequency, mode)
         d_im = (2 * zv * wv) * w
-        mag = d_re * d_re + d_im * d_im
-        p_re, p_im = forcing[i, live].real, forcing[i, live].imag
-        e_re = (p_re * d_re + p_im * d_im) / mag
-        e_im = (p_im * d_re - p_re * d_im) / mag
-        op_t = np.ascontiguousarray(ops[:, live].T)  # (live mode, mesh + row)
-        out[:, i].real = e_re @ op_t
-        out[:, i].imag = e_im @ op_t
+        g = d_re * d_re
+        g += d_im * d_im
+        np.reciprocal(g, out=g)
+        ab = np.empty((f.size, 2 * n_live))
+        np.multiply(d_re, g, out=ab[:, :n_live])
+        np.multiply(d_im, g, out=ab[:, n_live:])
+        p_re, p_im = forcing[i, live].real[:, None], forcing[i, live].imag[:, None]
+        op = ops[:, live].T  # (live mode, mesh + row), real
+        weights = np.empty((2 * n_live, n_out, 2))  # rows (A, B); columns (re, im) pairs
+        weights[:n_live, :, 0] = p_re * op
+        weights[:n_live, :, 1] = p_im * op
+        weights[n_live:, :, 0] = p_im * op
+        weights[n_live:, :, 1] = -p_re * op
+        out[:, i] = (ab @ weights.reshape(2 * n_live, 2 * n_out)).view(complex)
     n_mesh = phi.shape[0]
     deflection = out[..., :n_mesh] - E
     extra = out[..., n_mesh:]

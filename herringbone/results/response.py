@@ -142,9 +142,11 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     sampled = np.empty(x.shape[0])
     runner_up = np.empty(x.shape[0])
     offset = np.empty(x.shape[0])
-    # Samples closer than a quarter wave of the top harmonic belong to the same lobe.
+    # Samples closer than a quarter wave of the top harmonic belong to the same lobe:
+    # ``outside[i]`` is 1 at the samples of another lobe than sample i's, 0 on its own.
     gap = SAMPLES_PER_HARMONIC // 4
-    window = np.arange(-gap, gap + 1)
+    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
+    outside = (np.abs((lag + n // 2) % n - n // 2) > gap).astype(float)  # (time, time)
     # Chunks keep the (series, time) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
     buffer = np.empty((min(chunk, x.shape[0]), n))
@@ -159,10 +161,11 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
         top_value = wave[rows, i1]
         sampled[lo : lo + chunk] = top_value
         offset[lo : lo + chunk] = _vertex(wave[rows, i1 - 1], top_value, wave[rows, (i1 + 1) % n])
-        wave[rows[:, None], (i1[:, None] + window) % n] = -1.0  # mask the first lobe
-        i2 = np.argmax(wave, axis=1)
+        others = outside[i1]  # (series, time); |x| >= 0, so a zero hides the first lobe
+        np.multiply(others, wave, out=others)
+        i2 = np.argmax(others, axis=1)
         first[lo : lo + chunk], second[lo : lo + chunk] = i1, i2
-        runner_up[lo : lo + chunk] = wave[rows, i2]
+        runner_up[lo : lo + chunk] = others[rows, i2]
     re_x, im_x = np.ascontiguousarray(x.real.T), np.ascontiguousarray(x.imag.T)
     # The parabola's vertex starts within ~1e-3 rad of the top: after one Newton step the
     # next is ~1e-7 rad, small enough for the Taylor value (two waveform evaluations, not
