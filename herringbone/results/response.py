@@ -157,15 +157,18 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
         np.matmul(part, basis, out=wave)
         np.abs(wave, out=wave)  # (series, time)
         i1 = np.argmax(wave, axis=1)
-        rows = np.arange(wave.shape[0])
-        top_value = wave[rows, i1]
+        # Gathers by flat index (np.take on 1-D is several times cheaper than 2-D indexing).
+        flat, base = wave.reshape(-1), n * np.arange(wave.shape[0])
+        top_value = flat.take(base + i1)
         sampled[lo : lo + chunk] = top_value
-        offset[lo : lo + chunk] = _vertex(wave[rows, i1 - 1], top_value, wave[rows, (i1 + 1) % n])
-        others = outside[i1]  # (series, time); |x| >= 0, so a zero hides the first lobe
+        offset[lo : lo + chunk] = _vertex(
+            flat.take(base + (i1 - 1) % n), top_value, flat.take(base + (i1 + 1) % n)
+        )
+        others = outside.take(i1, axis=0)  # (series, time); |x| >= 0: zeros hide the 1st lobe
         np.multiply(others, wave, out=others)
         i2 = np.argmax(others, axis=1)
         first[lo : lo + chunk], second[lo : lo + chunk] = i1, i2
-        runner_up[lo : lo + chunk] = others[rows, i2]
+        runner_up[lo : lo + chunk] = others.reshape(-1).take(base + i2)
     re_x, im_x = np.ascontiguousarray(x.real.T), np.ascontiguousarray(x.imag.T)
     # The parabola's vertex starts within ~1e-3 rad of the top: after one Newton step the
     # next is ~1e-7 rad, small enough for the Taylor value (two waveform evaluations, not
