@@ -31,7 +31,8 @@ from herringbone.analysis.modal import modes_of
 from herringbone.errors import ArrangementNote, ConfigError
 from herringbone.geometry import sun_ring_phase
 from herringbone.model.assembly import Model
-from herringbone.model.element_forces import ELEMENT_CATEGORIES, split_element_forces
+from herringbone.model.element_forces import ELEMENT_CATEGORIES
+from herringbone.model.element_layout import element_rows
 from herringbone.model.loads import dynamic_factor_load
 from herringbone.results.metadata import run_metadata
 from herringbone.results.peaks import set_peaks
@@ -255,7 +256,8 @@ def forced_response(
     ResponseResult
         Dataset with dims (mesh_frequency, harmonic, mesh): ``mesh_force``,
         ``mesh_deflection`` (complex harmonics), ``force_max``, ``force_rms``,
-        ``dynamic_factor``, ``dte_max`` and ``<element>_force_max``.
+        ``dynamic_factor``, ``dte_max`` and ``element_force`` (mesh_frequency, element,
+        component) with its static and peak loads (:mod:`herringbone.results.element_force`).
 
     Examples
     --------
@@ -275,7 +277,7 @@ def forced_response(
     te = transmission_error(model, stagger=stagger)
     check_sweep_memory(model, f.size, te.harmonics.size)
     springs = model.element_springs() if element_forces else []
-    rows = model.element_operator(springs) if springs else None
+    rows = element_rows(model, springs)[1] if springs else None  # summed per slot
     need_modes = method == "modal" or peaks or model.gear_set.damping.model == "modal"
     modes = modes_of(model, modal) if need_modes or (f == 0).any() else None
     if method == "modal":
@@ -289,6 +291,17 @@ def forced_response(
         analysis="linear time-invariant", modes=modes if peaks else None, attrs=turning,
     )
     return ResponseResult(ds)
+
+
+def _with_element_forces(ds, model, springs, extra, harmonics):
+    """``ds`` with ``element_force`` (dynamic), ``element_force_static`` and the exact peak."""
+    from herringbone.analysis.element_loads import periodic_element_forces, static_element_forces
+    from herringbone.results.element_force import add_element_forces
+
+    layout, rows = element_rows(model, springs)
+    static = static_element_forces(model, rows)
+    dynamic, peak = periodic_element_forces(extra, harmonics, static)
+    return add_element_forces(ds, layout, dynamic, static, peak)
 
 
 def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, stagger, analysis,
@@ -316,7 +329,6 @@ def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, st
         mesh_force=model.meshes.stiffness * deflection,
         mesh_deflection=deflection,
         static_load=dynamic_factor_load(model.gear_set, model.geometry),
-        element_forces=split_element_forces(springs, extra) if springs else None,
         mesh_stiffness=model.meshes.stiffness,
         attrs={
             "analysis": analysis,
@@ -339,6 +351,8 @@ def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, st
             **(attrs or {}),
         },
     )
+    if springs:
+        ds = _with_element_forces(ds, model, springs, extra, te.harmonics)
     for name, value in (variables or {}).items():
         ds[name] = value
     if modes is not None:

@@ -18,6 +18,7 @@ from herringbone.cli.common import (
     write_result,
 )
 from herringbone.errors import ConfigError
+from herringbone.results.metadata import run_metadata
 
 
 @app.command("calibrate")
@@ -81,7 +82,10 @@ def calibrate_command(
                            max_relative_uncertainty=identifiable_within / 100.0,
                            progress=progress)
     result = dataclasses.replace(result, display_units=units)
-    write_result(result, fmt, out, result.table(), result.to_json())
+    write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
+        gear_set, analysis="calibration to measured natural frequencies",
+        method="bounded least squares", speed="at rest (no gyroscopic terms)",
+        damping="undamped"))
     if write_config is not None:
         source = config if config.startswith("example:") else str(Path(config).resolve())
         emit(result.toml(source), write_config, "--write-config")

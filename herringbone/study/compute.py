@@ -12,6 +12,7 @@ import os
 import socket
 import time
 import traceback
+import warnings
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from functools import cached_property
@@ -19,7 +20,7 @@ from functools import cached_property
 import numpy as np
 import xarray as xr
 
-from herringbone.errors import HerringboneError
+from herringbone.errors import ArrangementNote, HerringboneError
 from herringbone.study.cases import Case, case_gear_set
 from herringbone.study.metrics import METRICS
 from herringbone.study.schema import Analyses, MetricSpec
@@ -206,12 +207,16 @@ def compute_case(task: CaseTask) -> xr.Dataset:
     status, error, trace = "ok", "", ""
     ctx = None
     try:
-        gear_set = case_gear_set(task.base, task.case)
-        ctx = CaseContext(gear_set, task.analyses)
-        for name in task.analyses.enabled():  # every requested analysis, metric or not
-            getattr(ctx, name)
-        for spec in task.metrics:
-            values[spec.label] = float(METRICS[spec.kind].compute(ctx, spec))
+        # Arrangement notes (the rigid-body note ...) are the base set's: the driver says them
+        # once (runner.say_base_notes), not every worker once more.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ArrangementNote)
+            gear_set = case_gear_set(task.base, task.case)
+            ctx = CaseContext(gear_set, task.analyses)
+            for name in task.analyses.enabled():  # every requested analysis, metric or not
+                getattr(ctx, name)
+            for spec in task.metrics:
+                values[spec.label] = float(METRICS[spec.kind].compute(ctx, spec))
     except Exception as exc:  # a failing case is recorded, never raised
         status, error = "failed", _error_message(exc)
         trace = printable("".join(traceback.format_exception(exc)[-6:]))
@@ -238,4 +243,16 @@ def compute_case(task: CaseTask) -> xr.Dataset:
         run_id=task.run_id,
         study_hash=task.study_hash,
     )
+    if ctx is not None:  # the run metadata of every result, for this case's gear set
+        ds.attrs.update({k: v for k, v in case_metadata(ctx.gear_set, task.analyses).items()
+                         if k not in ds.attrs})
     return ds
+
+
+def case_metadata(gear_set, analyses) -> dict:
+    """:func:`herringbone.results.metadata.run_metadata` of one study case (or the base)."""
+    from herringbone.results.metadata import run_metadata
+
+    return run_metadata(gear_set, analysis="design-study case",
+                        method=", ".join(analyses.enabled()) or "none",
+                        speed="as each analysis of the study takes it (docs/studies.md)")

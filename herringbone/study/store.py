@@ -30,7 +30,12 @@ import numpy as np
 import xarray as xr
 
 from herringbone.errors import ConfigError
-from herringbone.study.case_io import read_case_file, write_case_file
+from herringbone.study.case_io import (
+    EncodedCase,
+    read_case_file,
+    write_case_file,
+    write_encoded,
+)
 from herringbone.study.cases import Case, coordinate_units
 from herringbone.study.metrics import METRICS, better
 from herringbone.study.schema import Study
@@ -246,8 +251,11 @@ class StudyStore:
             int(p.name[5:11]) for p in self.cases_dir.glob("case-*.nc") if len(p.name) == 14
         }
 
-    def write_case(self, ds: xr.Dataset) -> Path:
+    def write_case(self, ds: xr.Dataset | EncodedCase) -> Path:
         """Store one finished case atomically, then append its index line.
+
+        ``ds`` may come encoded by the worker (:class:`~herringbone.study.case_io.EncodedCase`):
+        then only its bytes are written here.
 
         A Ctrl-C arriving meanwhile is held until both are written (a half-written HDF5
         file would otherwise be closed from a finaliser, and the case lost).
@@ -255,8 +263,9 @@ class StudyStore:
         case_id = int(ds.attrs["case"])
         path = self.case_path(case_id)
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+        write = write_encoded if isinstance(ds, EncodedCase) else write_case_file
         with interrupts_deferred():
-            write_case_file(ds, tmp, f"case {case_id}")  # flushed to disk either way
+            write(ds, tmp, f"case {case_id}")  # flushed to disk either way
             checksum = file_sha256(tmp)
             os.replace(tmp, path)
             _append_line(self.index_path, {**_index_record(ds), "sha256": checksum})
@@ -377,6 +386,19 @@ def _index_record(ds: xr.Dataset) -> dict:
     }
 
 
+def _base_metadata(base, study) -> dict:
+    """The run metadata of the study's base gear set (empty when the base alone is invalid)."""
+    from herringbone.config.io import load_gear_set
+    from herringbone.errors import HerringboneError
+    from herringbone.study.compute import case_metadata
+
+    try:
+        meta = case_metadata(load_gear_set(base), study.analyses)
+    except (HerringboneError, TypeError, ValueError):
+        return {}
+    return {**meta, "analysis": f"design study {study.name} (base gear set)"}
+
+
 def open_study(path: str | Path) -> xr.Dataset:
     """The study's metrics by case, with parameter coordinates.
 
@@ -444,6 +466,11 @@ def open_study(path: str | Path) -> xr.Dataset:
         elapsed_s=("case", elapsed),
     )
     ds = xr.Dataset(data, coords=coords)
+    # Ids count from 0 (cases/case-000000.nc); a person reads case numbers, from 1.
+    ds["case"].attrs["long_name"] = ("case id, from 0 as in the case files "
+                                     "cases/case-NNNNNN.nc (case_number = case + 1)")
+    ds = ds.assign_coords(case_number=("case", np.arange(n) + 1, {
+        "long_name": "case number as the reports and tables print it, from 1"}))
     for name in names:
         if units.get(name):
             ds[name].attrs["units"] = units[name]
@@ -458,4 +485,5 @@ def open_study(path: str | Path) -> xr.Dataset:
         parameters=json.dumps([p.label for p in study.parameters]),
         store=str(store.path),
     )
+    ds.attrs.update(_base_metadata(meta.get("base"), study))
     return ds

@@ -60,7 +60,8 @@ def test_corrupt_cases_are_reported_then_recomputed_on_resume(stored):
 
     ds = open_study(store.path)  # goes on past the bad file
     assert ds["status"].values[0] == "corrupt" and "cannot be read" in ds["error"].values[0]
-    assert "case 0: case file case-000000.nc cannot be read" in text_report(ds)
+    # Printed numbers count from 1; the file keeps its 0-based id.
+    assert "case 1: case file case-000000.nc cannot be read" in text_report(ds)
 
     summary = run_study(load_study(path), store.path, executor="serial", resume=True)
     assert summary.computed == 2 and summary.already_stored == 1
@@ -211,7 +212,7 @@ def test_study_report_command_goes_on_past_a_corrupt_case(stored, capsys):
     store.case_path(2).write_bytes(b"not netCDF")
     rc, out, err, _ = run_cli(capsys, "study-report", store.path, "--out", store.path / "r")
     assert rc == 0, err
-    assert "case 2: case file case-000002.nc cannot be read" in out
+    assert "case 3: case file case-000002.nc cannot be read" in out  # numbers from 1
     assert (store.path / "r" / "report.html").is_file()
 
 
