@@ -47,9 +47,12 @@ def test_periodic_max_of_the_sondkar_sweep(sondkar_model, sondkar_modes):
 
 
 def test_periodic_max_of_random_waveforms():
-    """Random 3-harmonic series (many with two near-equal lobes) and a sparse harmonic set."""
+    """Random 3-harmonic series (many with two near-equal lobes), a sparse harmonic set, and
+    a static part (order 0, as the element peak loads use) that shifts the top lobe."""
     rng = np.random.default_rng(11)
-    for harmonics in (np.array([1, 2, 3]), np.array([2, 5])):
+    for harmonics in (np.array([1, 2, 3]), np.array([2, 5]), np.array([0, 1, 2, 3])):
         x = rng.normal(size=(4000, harmonics.size)) + 1j * rng.normal(size=(4000, harmonics.size))
+        if harmonics[0] == 0:
+            x[:, 0] = 3.0  # real static offset
         got = periodic_extremes(x, harmonics, axis=1)
         np.testing.assert_allclose(got, _reference(x, harmonics), rtol=RTOL, atol=0)
