@@ -51,9 +51,9 @@ def calibrate_command(
     """Fit parameters to measured natural frequencies (bounded least squares).
 
     Measured modes pair with model modes by family, symmetry, energy signature or MAC, not
-    by index. JSON: {"parameters": {path: SI value}, "residual_percent": {measured index:
-    %}, "identifiable": {path: bool}, "paired": {measured index: model mode}, ...};
-    measured indices are 0-based CSV rows.
+    by index. JSON: {"parameters": {path: SI value}, "residual_percent": {measured row:
+    %}, "identifiable": {path: bool}, "paired": {measured row: model mode}, ...};
+    measured rows are 1-based data rows of the CSV (row 1: the first under the header).
     """
     from herringbone.analysis.calibration import calibrate
     from herringbone.analysis.measured import read_measured

@@ -2,8 +2,9 @@
 
 JSON (``herringbone calibrate --format json``): ``parameters`` (path -> calibrated SI value),
 ``residual_percent`` (measured index -> ``100 (f_model / f_measured - 1)``, one per paired
-measured mode), ``identifiable`` (path -> bool), ``paired`` (measured index -> 1-based model
-mode index, the first of a degenerate pair); measured indices are 0-based rows of the CSV.
+measured mode), ``identifiable`` (path -> bool), ``paired`` (measured row -> 1-based model
+mode index, the first of a degenerate pair); measured rows are 1-based data rows of the CSV
+(row 1 is the first mode under the header), like the model's mode numbers.
 Also ``uncertainty``, ``bounds``, ``start``, ``at_bound``, ``correlation``, ``rank``,
 ``singular_values``, ``unpaired`` and the model side of every pair.
 """
@@ -72,7 +73,7 @@ class CalibrationResult:
         return sorted(set(range(len(self.measured))) - set(self.paired_measured.tolist()))
 
     def to_dict(self) -> dict:
-        keys = [str(i) for i in self.paired_measured]
+        keys = [str(i + 1) for i in self.paired_measured]  # 1-based rows, as printed
         res = self.residual_percent
         return {
             "parameters": {p: float(v) for p, v in zip(self.paths, self.value, strict=True)},
@@ -95,7 +96,7 @@ class CalibrationResult:
             "correlation": [[_finite(c) for c in row] for row in self.correlation],
             "rank": self.rank,
             "singular_values": [float(s) for s in self.singular_values],
-            "unpaired": self.unpaired,
+            "unpaired": [i + 1 for i in self.unpaired],
             "model": {
                 k: {"frequency_hz": float(f), "family": fam, "symmetry": sym,
                     "strain_energy": {c: float(v[j]) for c, v in self.model_energy.items()}}
@@ -146,13 +147,13 @@ class CalibrationResult:
         for j, i in enumerate(self.paired_measured):
             fam = m.family[i] or "-"
             lines.append(
-                f"{i:>4} {m.frequency_hz[i]:>11.1f} {fam:<22} {self.paired_mode[j]:>5} "
+                f"{i + 1:>4} {m.frequency_hz[i]:>11.1f} {fam:<22} {self.paired_mode[j]:>5} "
                 f"{self.model_frequency_hz[j]:>12.1f} "
                 f"{self.model_family[j] + ', ' + self.model_symmetry[j]:<36} "
                 f"{self.residual_percent[j]:>+8.2f}  {e['mesh'][j]:.2f}/{e['support'][j]:.2f}/"
                 f"{e['planet_bearing'][j]:.2f}")
         for i in self.unpaired:
-            lines.append(f"{i:>4} {m.frequency_hz[i]:>11.1f} {m.family[i] or '-':<22} "
+            lines.append(f"{i + 1:>4} {m.frequency_hz[i]:>11.1f} {m.family[i] or '-':<22} "
                          "unpaired (no model mode of that family and energy signature)")
         return "\n".join(lines)
 
@@ -171,16 +172,17 @@ class CalibrationResult:
                 "model_mode": ("pair", self.paired_mode),
             },
             coords={"parameter": self.paths, "parameter_b": self.paths,
-                    "pair": self.paired_measured},
+                    "pair": self.paired_measured + 1},  # 1-based measured rows
             attrs={"rank": self.rank, "uncertainty_source": self.uncertainty_source},
         )
 
     def to_csv(self) -> str:
-        lines = ["measured_index,measured_frequency_hz,model_mode,model_frequency_hz,"
+        lines = ["measured_row,measured_frequency_hz,model_mode,model_frequency_hz,"
                  "family,symmetry,residual_percent"]
         f = self.measured.frequency_hz
         for j, i in enumerate(self.paired_measured):
-            lines.append(f"{i},{f[i]:.4f},{self.paired_mode[j]},{self.model_frequency_hz[j]:.4f},"
+            lines.append(f"{i + 1},{f[i]:.4f},{self.paired_mode[j]},"
+                         f"{self.model_frequency_hz[j]:.4f},"
                          f"{self.model_family[j]},{self.model_symmetry[j]},"
                          f"{self.residual_percent[j]:.5f}")
         return "\n".join(lines) + "\n"

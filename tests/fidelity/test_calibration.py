@@ -139,7 +139,7 @@ def test_cli_json_interface(tmp_path, capsys):
     assert len(data["residual_percent"]) == len(measured)
     assert all(data["identifiable"].values())
     assert {int(k): v for k, v in data["paired"].items()} == {
-        i: int(m) for i, m in enumerate(modes)}
+        i + 1: int(m) for i, m in enumerate(modes)}  # 1-based measured rows
     # The written config loads and reproduces the calibrated values.
     from herringbone.config.io import load_gear_set
 
