@@ -99,7 +99,7 @@ def _fallback(problem, solver, state, receptance, freq):
     if not integrator.feasible:  # the period is too long to integrate three times
         return state, "harmonic balance", math.nan
     timed = integrator.integrate(state.drive)
-    refined = solver.solve(timed.state.deflection)
+    refined = solver.solve(timed.state.deflection, retry=False)  # the superposition failed
     if refined.converged:
         return refined, "harmonic balance from time integration", timed.periodicity
     return timed.state, "time integration", timed.periodicity

@@ -269,10 +269,12 @@ class PeriodicSolver:
             x[n] += self.r[n] @ (self.p.kbar * amp)
         return x
 
-    def solve(self, guess: np.ndarray | None = None) -> PeriodicState:
+    def solve(self, guess: np.ndarray | None = None, retry: bool = True) -> PeriodicState:
+        """Newton from ``guess`` (else the superposition); if that fails and ``retry``, again
+        from the superposition."""
         x0 = self.initial() if guess is None else guess
         x, ok, its, res = self.newton(x0)
-        if not ok and guess is not None:  # a continued start may sit in the wrong basin
+        if not ok and guess is not None and retry:  # a continued start may sit elsewhere
             x, ok, more, res = self.newton(self.initial())
             its += more
         f, h, n = self.forces(x)
