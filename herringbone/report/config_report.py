@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from herringbone.errors import HerringboneError
+from herringbone.errors import ConfigError, HerringboneError
+from herringbone.files import write_text_atomic
 from herringbone.report.html import Report
 
 SECTIONS = ("modes", "excitation", "response", "campbell")
@@ -57,7 +58,7 @@ def _modes(report: Report, out: Path, ctx: _Context, options: ReportOptions) -> 
     from herringbone.analysis.limits import excited_frequency_limit
 
     modes, model = ctx.modes, ctx.model
-    (out / "modes.csv").write_text(modes.to_csv())
+    write_text_atomic(out / "modes.csv", modes.to_csv())
     modes.save(out / "modes.nc")
     limit = excited_frequency_limit(model, options.mesh_frequency_hz[1])
     report.heading("Natural modes")
@@ -77,7 +78,7 @@ def _excitation(report: Report, out: Path, ctx: _Context, options: ReportOptions
     from herringbone.analysis.excitation_summary import excitation_summary
 
     summary = excitation_summary(ctx.model)
-    (out / "excitation.csv").write_text(summary.to_csv())
+    write_text_atomic(out / "excitation.csv", summary.to_csv())
     report.heading("Mesh excitation")
     report.preformatted(summary.table())
     report.figure(summary.plot(), "Mesh stiffness and transmission error per mesh type.")
@@ -103,7 +104,7 @@ def _response(report: Report, out: Path, ctx: _Context, options: ReportOptions) 
                    f"{float(kd.values[i, j]):.3f} at {kd['mesh'].values[j]!s}, "
                    f"f_m = {f[i]:.0f} Hz")
     if "element_force" in result.dataset:
-        (out / "element_forces.csv").write_text(result.element_forces_csv())
+        write_text_atomic(out / "element_forces.csv", result.element_forces_csv())
         element_loads_table(report, element_force_rows(result.dataset))
 
 
@@ -177,7 +178,11 @@ def config_report(config, out: Path, *, sections=None, options: ReportOptions | 
     options = options or ReportOptions()
     ctx = _Context(config)  # a bad config is one line before anything is written
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:  # a file on the way, /proc, a read-only file system
+        raise ConfigError("--out", f"cannot create folder {str(out)!r}: "
+                          f"{exc.strerror or exc}") from None
     path = out / "report.html"
     gs = ctx.gear_set
     report = Report(f"herringbone report: {gs.name}")

@@ -133,10 +133,10 @@ class Report:
         return f"<!DOCTYPE html><html><head>{head}</head><body>{body}</body></html>"
 
     def write(self, path: Path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(self.html())
-        return path
+        """Write the page atomically (a run killed while writing keeps the previous page)."""
+        from herringbone.files import write_text_atomic
+
+        return write_text_atomic(path, self.html())
 
 
 def _slug(text: str) -> str:

@@ -52,3 +52,33 @@ def test_every_section_applies_to_a_users_config(tmp_path):
                    "campbell-diagram"):
         assert f'id="{anchor}"' in page and f'href="#{anchor}"' in page
     assert "failed" not in re.sub(r"<table.*?</table>", "", page, flags=re.S).lower()
+
+
+def test_out_below_a_file_is_one_line(tmp_path, capsys):
+    """--out that cannot be made a folder (a file on the way) is refused in one line."""
+    (tmp_path / "file").write_text("x")
+    code = main(["report", "example:sondkar2012", "--out", str(tmp_path / "file" / "rep"),
+                 "--section", "excitation"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and err[-1].startswith("error: --out:") and "cannot create" in err[-1]
+
+
+def test_a_write_killed_midway_keeps_the_previous_page(tmp_path, monkeypatch):
+    """The page is rewritten after every section: an interruption must not truncate it."""
+    import os
+
+    from herringbone.report.html import Report
+
+    page = tmp_path / "report.html"
+    page.write_text("previous page")
+
+    def killed(*_):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", killed)
+    report = Report("new")
+    report.text("x" * 100_000)
+    with pytest.raises(KeyboardInterrupt):
+        report.write(page)
+    assert page.read_text() == "previous page"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.html"]  # no temporary left
