@@ -95,3 +95,10 @@ def test_single_sided_mesh_titles_have_no_side():
     fig = plot_sweep({"single": result}, "force_max", ["sp1L"])
     titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
     assert titles and all("left" not in t and "sp1L" not in t for t in titles)
+
+
+@pytest.mark.parametrize("limit", ["1e30", "2e7"])
+def test_ring_limits_above_the_plausible_range_are_one_line(capsys, limit):
+    """An absurd mode limit was a pydantic traceback from ring.elastic.mode_limit."""
+    code = main(["ring", "example:sondkar2012_thin_ring", "--limits", "5000", "--limits", limit])
+    _one_line_error(capsys, code, "--limits")
