@@ -96,6 +96,10 @@ def ring_convergence(
     for limit in limits:
         model = build_model(elastic_variant(gear_set, reduction="craig-bampton", mode_limit=limit))
         f = _elastic_frequencies(model)[:n_ref]
+        if f.size < n_ref:  # more full-model modes below --max-frequency than the reduction has
+            raise ConfigError("--max-frequency", f"{n_ref} modes of the full model lie below "
+                              f"{max_frequency_hz:g} Hz, the model reduced at {limit:g} Hz has "
+                              f"{f.size}; lower --max-frequency")
         error = np.abs(f / reference[:n_ref] - 1.0)
         red = model.ring.reduction
         rows.append((limit, red.n_modes, model.dofs.size, red.next_hz, float(error.max())))

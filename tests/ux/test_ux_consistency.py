@@ -102,3 +102,11 @@ def test_ring_limits_above_the_plausible_range_are_one_line(capsys, limit):
     """An absurd mode limit was a pydantic traceback from ring.elastic.mode_limit."""
     code = main(["ring", "example:sondkar2012_thin_ring", "--limits", "5000", "--limits", limit])
     _one_line_error(capsys, code, "--limits")
+
+
+def test_ring_max_frequency_beyond_the_reduced_models_is_one_line(capsys):
+    """More full-model modes below --max-frequency than a reduced model has: was a numpy
+    broadcast traceback."""
+    code = main(["ring", "example:sondkar2012_thin_ring", "--limits", "5000",
+                 "--max-frequency", "1e30"])
+    _one_line_error(capsys, code, "--max-frequency")
