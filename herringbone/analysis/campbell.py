@@ -86,7 +86,21 @@ def _branch_labels(basis: ModalBasis, index: int, z0: np.ndarray):
     m = b.size
     om = basis.omega[b]
     weight = np.abs(om[:, None] * z0[:m]) ** 2 + np.abs(z0[m:]) ** 2  # (mode, branch)
+    # One rest mode per branch: the two branches of a degenerate pair both lean on whichever
+    # member the eigensolver returned first, so an argmax would name that mode twice.
+    from scipy.optimize import linear_sum_assignment
+
+    share = weight / np.maximum(weight.sum(axis=0), np.finfo(float).tiny)
+    rows, cols = linear_sum_assignment(share, maximize=True)
     dominant = np.argmax(weight, axis=0)
+    dominant[cols] = rows
+    f_rest = om[dominant]  # within a group of equal rest frequencies: rising in branch order
+    for k in range(1, dominant.size):
+        for j in range(k, 0, -1):
+            same = abs(f_rest[j] - f_rest[j - 1]) <= 1e-6 * abs(f_rest[j])
+            if not (same and dominant[j] < dominant[j - 1]):
+                break
+            dominant[[j - 1, j]] = dominant[[j, j - 1]]
     families, symmetries = [], []
     for k in range(z0.shape[1]):
         shares = {}
