@@ -47,18 +47,18 @@ def plot_campbell(result, ax=None, max_frequency_hz: float | None = None):
             color=FAMILY_COLOURS.get(fam, "tab:gray"),
             lw=1.0,
         )
+    names = []  # order names, kept apart once the layout is known
     for k, order in enumerate(ds["order"].values):
         line = ds["order_frequency_hz"].values[:, k]
         ax.plot(n, line, "-", color="0.6", lw=0.8)
-        visible = np.flatnonzero(line <= top)
-        if visible.size:
+        end = _exit(n, line, top)
+        if end is not None:
             # Name the line where it leaves the axes, inside them (top or right edge).
-            i = visible[-1]
-            ax.annotate(
-                result.order_name(int(order)), (n[i], line[i]), fontsize=8, color="0.35",
+            names.append(ax.annotate(
+                result.order_name(int(order)), end, fontsize=8, color="0.35",
                 xytext=(-3, -3), textcoords="offset points", ha="right", va="top",
                 rotation=0, annotation_clip=True,
-            )
+            ))
     n_planets = int(ds.attrs.get("planets", 0))
     for name, style in (("carrier", ":"), ("planet_pass", "-.")):
         per_rpm = float(ds.attrs.get(f"{name}_hz_per_rpm", 0.0))
@@ -66,9 +66,11 @@ def plot_campbell(result, ax=None, max_frequency_hz: float | None = None):
             label = f"{order}x carrier" if name == "carrier" else f"{order * n_planets}x carrier"
             line = order * per_rpm * n
             ax.plot(n, line, style, color="0.45", lw=0.7)
-            visible = np.flatnonzero(line <= top)
-            if visible.size:
-                ax.annotate(label, (n[visible[-1]], line[visible[-1]]), fontsize=7, color="0.4")
+            end = _exit(n, line, top)
+            if end is not None:
+                names.append(ax.annotate(
+                    label, end, fontsize=7, color="0.4",
+                    xytext=(-3, -3), textcoords="offset points", ha="right", va="top"))
     for i in range(ds.sizes.get("instability", 0)):
         ax.axvspan(float(ds["instability_start_rpm"].values[i]),
                    float(ds["instability_stop_rpm"].values[i]), color="tab:red", alpha=0.15,
@@ -92,7 +94,8 @@ def plot_campbell(result, ax=None, max_frequency_hz: float | None = None):
         ax.plot([], [], "o", ms=3.5, color="k", label="crossing, excitable")[0],
         ax.plot([], [], "o", ms=3, mfc="none", mec="0.5", label="crossing, not excited")[0],
     ] + marker
-    ax.legend(handles=handles, fontsize=8, loc="upper left")
+    # Beside the axes: inside, it hid the order names and the low branches.
+    ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set(
         ylabel="natural frequency (Hz)",
         ylim=(0, top),
@@ -100,7 +103,68 @@ def plot_campbell(result, ax=None, max_frequency_hz: float | None = None):
         title=f"{ds.attrs.get('gear_set', '')}: Campbell diagram",
     )
     ax.set_xlabel(f"input ({ds.attrs.get('input_member', 'input')}) speed (rpm)")
+    _keep_apart(ax, names)
     return fig
+
+
+def _exit(n: np.ndarray, line: np.ndarray, top: float):
+    """Where a (straight, rising) order line leaves the axes: ``(rpm, Hz)``, or None.
+
+    Interpolated to the top edge between speeds, so a coarse sweep does not put the name
+    at the last speed below the top (the origin, for three speeds).
+    """
+    above = np.flatnonzero(line > top)
+    if not above.size:
+        return float(n[-1]), float(line[-1])
+    j = int(above[0])
+    if j == 0:
+        return None
+    t = (top - line[j - 1]) / (line[j] - line[j - 1])
+    return float(n[j - 1] + t * (n[j] - n[j - 1])), float(top)
+
+
+def _keep_apart(ax, names) -> None:
+    """Move the order names inside the axes and off one another.
+
+    Each name sits just inside where its line leaves the axes; one that would run out at
+    the left starts at that point instead, and one that would cover a name already placed
+    steps down by its own height (the lines leave the top edge close together at low speed).
+    """
+    fig = ax.figure
+    fig.canvas.draw()  # the final layout: positions in pixels
+    renderer = fig.canvas.get_renderer()
+    frame = ax.get_window_extent(renderer)
+    points = 72.0 / fig.dpi
+    taken = []
+    for text in names:
+        box = text.get_window_extent(renderer)
+        if box.x0 < frame.x0:
+            text.set_ha("left")
+            text.xyann = (3.0, text.xyann[1])
+            box = text.get_window_extent(renderer)
+        step = -1.0
+        if box.y0 < frame.y0:  # a line leaving low at the right edge: name it above the end
+            text.set_va("bottom")
+            text.xyann = (text.xyann[0], 3.0)
+            box = text.get_window_extent(renderer)
+            step = 1.0
+        start = text.xyann
+        for direction in (step, -step):
+            text.xyann = start
+            box = text.get_window_extent(renderer)
+            while any(_overlap(box, other) for other in taken) and \
+                    frame.y0 < box.y0 + direction * box.height and \
+                    box.y1 + direction * box.height < frame.y1:
+                text.xyann = (text.xyann[0],
+                              text.xyann[1] + direction * (box.height + 2.0) * points)
+                box = text.get_window_extent(renderer)
+            if not any(_overlap(box, other) for other in taken):
+                break
+        taken.append(box)
+
+
+def _overlap(a, b, pad: float = 1.0) -> bool:
+    return a.x0 < b.x1 + pad and b.x0 < a.x1 + pad and a.y0 < b.y1 + pad and b.y0 < a.y1 + pad
 
 
 def plot_gyroscopic_comparison(lti, gyroscopic, meshes=("sp1L", "rp1L")):
