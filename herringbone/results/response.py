@@ -254,7 +254,7 @@ class ResponseResult(DatasetResult):
         for j, mesh in enumerate(ds["mesh"].values):
             i = int(np.argmax(fmax[:, j]))
             lines.append(
-                f"{mesh!s:<6} {fmax[i, j]:>10.1f} {f[i]:>12.1f} {np.nanmax(kd[:, j]):>8.3f} "
+                f"{mesh!s:<6} {fmax[i, j]:>10.1f} {f[i]:>12.1f} {_kd(kd[:, j], 8)} "
                 f"{frms[:, j].max():>14.1f}"
             )
         peaks = summarize(peak_records(ds))
@@ -272,7 +272,8 @@ class ResponseResult(DatasetResult):
                     f"{p['mesh_frequency_hz']:>9.1f} {p.get('harmonic', '-')!s:>2} "
                     f"{p.get('mode_frequency_hz', nan):>10.1f}  {p.get('family', '-'):<22} "
                     f"{p.get('dissertation_name', '-'):<20} {p.get('symmetry', '-'):<13} "
-                    f"{p.get('force_max_n', nan):>9.1f} {p.get('dynamic_factor', nan):>6.3f}  "
+                    f"{p.get('force_max_n', nan):>9.1f} "
+                    f"{_kd(np.array([p.get('dynamic_factor', nan)], dtype=float), 6)}  "
                     f"{' '.join(p['meshes'])}"
                 )
         return "\n".join(lines) + "\n"
@@ -308,3 +309,10 @@ class ResponseResult(DatasetResult):
         from herringbone.plot.response import plot_response
 
         return plot_response(self, title)
+
+
+def _kd(values: np.ndarray, width: int) -> str:
+    """The largest dynamic factor, or '-' where it is undefined throughout (no static mesh
+    load: ``operating.input_torque = 0``)."""
+    finite = values[np.isfinite(values)]
+    return f"{finite.max():>{width}.3f}" if finite.size else f"{'-':>{width}}"

@@ -1,0 +1,29 @@
+"""No static mesh load (input_torque = 0): K_D is undefined, and the table says so."""
+
+from __future__ import annotations
+
+import re
+import warnings
+
+import herringbone as hb
+from herringbone.analysis.response import forced_response
+from herringbone.errors import ArrangementNote
+
+
+def test_response_table_without_torque_has_no_nan(tmp_path):
+    """The table printed 'nan' for every K_D, after an 'All-NaN slice' RuntimeWarning."""
+    path = tmp_path / "free.toml"
+    path.write_text('extends = "example:sondkar2012"\nname = "free"\n'
+                    '[operating]\ninput_torque = "0 N*m"\n')
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ArrangementNote)
+        model = hb.build_model(hb.load_gear_set(path))
+    result = forced_response(model, [500.0, 1300.0, 2000.0])
+    assert not result.dataset["dynamic_factor"].notnull().any()  # the premise
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        table = result.table()
+    assert not re.search(r"\bnan\b", table, re.IGNORECASE), table
+    rows = [line.split() for line in table.splitlines() if line.startswith(("sp1L", "rp1L"))]
+    assert rows and all(row[3] == "-" for row in rows)  # the max K_D column
+    assert float(rows[0][1]) > 0  # the dynamic forces are still there
