@@ -9,7 +9,6 @@ import typer
 from herringbone.cli.app import app
 from herringbone.cli.common import (
     Format,
-    parse_range,
     progress_callback,
     require_out_for_netcdf,
     save_figure,
@@ -39,14 +38,19 @@ def _parse_span(text: str) -> tuple[float, float, int | None]:
             map(lambda v: v < float("inf"), (start, stop))):
         raise ConfigError("--mesh-freq", f"need two different finite frequencies > 0 Hz, "
                                          f"got {text!r}")
+    if max(start, stop) > MAX_MESH_FREQUENCY_HZ:  # with or without COUNT
+        raise ConfigError("--mesh-freq", f"frequencies must be at most "
+                                         f"{MAX_MESH_FREQUENCY_HZ:g} Hz, got {text!r}")
     count = None
-    if len(parts) == 3:  # the common parser checks COUNT and the bounds (in rising order)
-        low, high = sorted((start, stop))
-        count = parse_range(f"{low!r}:{high!r}:{parts[2]}", "--mesh-freq", MAX_BRANCH_POINTS,
-                            MAX_MESH_FREQUENCY_HZ).size
-        if count < 3:
+    if len(parts) == 3:  # messages quote the flag as typed
+        try:
+            count = int(parts[2])
+        except ValueError:
             raise ConfigError("--mesh-freq", f"COUNT (the most points along the branch) must "
-                                             f"be >= 3, got {parts[2]!r}")
+                                             f"be a whole number, got {text!r}") from None
+        if not 3 <= count <= MAX_BRANCH_POINTS:
+            raise ConfigError("--mesh-freq", f"COUNT (the most points along the branch) must "
+                                             f"be 3 to {MAX_BRANCH_POINTS}, got {text!r}")
     return start, stop, count
 
 

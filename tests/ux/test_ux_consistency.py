@@ -110,3 +110,16 @@ def test_ring_max_frequency_beyond_the_reduced_models_is_one_line(capsys):
     code = main(["ring", "example:sondkar2012_thin_ring", "--limits", "5000",
                  "--max-frequency", "1e30"])
     _one_line_error(capsys, code, "--max-frequency")
+
+
+@pytest.mark.parametrize("span", ["2e6:8000", "8000:2e6", "8000:2e6:5"])
+def test_ntv_branch_bounds_hold_without_count(capsys, span):
+    """The upper bound was checked only with a COUNT: 2e6:8000 ran a branch from 2 MHz."""
+    err = _one_line_error(capsys, main(["ntv-branch", SET, "--mesh-freq", span]), "--mesh-freq")
+    assert repr(span) in err  # the flag as typed
+
+
+def test_ntv_branch_count_messages_quote_the_flag_as_typed(capsys):
+    err = _one_line_error(capsys, main(["ntv-branch", SET, "--mesh-freq", "8000:9000:1e9"]),
+                          "--mesh-freq")
+    assert "'8000:9000:1e9'" in err  # was '8000.0:9000.0:1e9'
