@@ -77,12 +77,6 @@ def ring_convergence(
     limits = np.asarray(sorted(float(x) for x in limits_hz))
     if limits.size == 0 or not np.all(np.isfinite(limits)) or limits.min() <= 0:
         raise ConfigError("--limits", "need one or more positive, finite frequencies")
-    from herringbone.limits import PLAUSIBLE
-
-    top = PLAUSIBLE["frequency"][1]
-    if limits.max() > top:  # ring.elastic.mode_limit's plausible range
-        raise ConfigError("--limits", f"{limits.max():g} Hz is above the plausible mode limit "
-                          f"{top:g} Hz")
     if not np.isfinite(max_frequency_hz) or max_frequency_hz <= 0:
         raise ConfigError("--max-frequency", "must be a positive frequency")
     total = limits.size + 1
