@@ -61,7 +61,7 @@ class ExcitationSummary:
     # ------------------------------------------------------------------ export
     def to_json_dict(self) -> dict:
         """Plain-JSON dict (SI units; the keys name the units in lower case, as every other
-        command's JSON: ``torque_n_m``, ``static_load_n``, ``mean_stiffness_n_per_m``)."""
+        command's JSON: ``torque_nm``, ``static_load_n``, ``mean_stiffness_n_per_m``)."""
 
         def harmonics(series: Harmonics, unit: str) -> list[dict]:
             return [
@@ -70,7 +70,7 @@ class ExcitationSummary:
             ]
 
         out = {"gear_set": self.name, "excitation": self.table_path,
-               "torque_n_m": self.torque, "mesh_types": {}}
+               "torque_nm": self.torque, "mesh_types": {}}
         for m in self.meshes.values():
             iso = m.mean.iso
             out["mesh_types"][m.name] = {

@@ -58,7 +58,7 @@ def excitation_dataset(summary) -> xr.Dataset:
     )
     doc = summary.to_json_dict()
     ds.attrs.update(gear_set=doc["gear_set"], excitation=doc["excitation"],
-                    torque_n_m=float(doc["torque_n_m"]),
+                    torque_nm=float(doc["torque_nm"]),
                     mesh_types=json.dumps(doc["mesh_types"], default=str))
     return ds
 

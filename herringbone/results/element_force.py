@@ -166,12 +166,14 @@ def element_force_table(ds) -> str:
     """The table of :func:`element_force_rows`: static, dynamic and peak loads."""
     peak = ds.get("element_force_peak")
     rule = "-" if peak is None else peak.attrs.get("peak_rule", "")
-    torque = ds.attrs.get("torque_n_m", float("nan"))
+    torque = ds.attrs.get("torque_nm", float("nan"))
     lines = [
         f"{ds.attrs.get('gear_set', '')}: planet-bearing and support loads, "
         f"{ds.attrs.get('analysis', '')}, torque {torque:g} N m",
         "static: under the operating torque; dynamic: largest amplitude over the sweep; "
         f"peak: {rule}",
+        *(["note: a negative torque loads the drive flanks as |T| does (the static loads "
+           "are those of the meshes in contact)"] if torque < 0 else []),
         "components: F_x, F_y, M_x, M_y fixed axes; F_r, F_t, M_r, M_t radial/tangential "
         "(planet bearings, ring supports)",
         "",

@@ -6,7 +6,7 @@ as global attributes and every ``--format json`` document as its ``"metadata"`` 
 
 ``herringbone_version``, ``gear_set`` (name), ``kind`` (double-helical, single-helical, spur),
 ``planets`` (count), ``analysis``, ``method``, ``stagger_deg`` (left-right stagger used),
-``torque_n_m`` (input torque of the static load), ``input_member``, ``fixed_member``,
+``torque_nm`` (input torque of the static load), ``input_member``, ``fixed_member``,
 ``speed`` (what the input speed is in this analysis, in words), ``damping`` (in words, with
 its coefficients).
 """
@@ -23,7 +23,7 @@ METADATA_KEYS = (
     "analysis",
     "method",
     "stagger_deg",
-    "torque_n_m",
+    "torque_nm",
     "input_member",
     "fixed_member",
     "speed",
@@ -79,7 +79,7 @@ def run_metadata(model, *, analysis: str, method: str = "", stagger: float | Non
         "analysis": analysis,
         "method": method,
         "stagger_deg": float(math.degrees(used_stagger)),
-        "torque_n_m": float(used_torque),
+        "torque_nm": float(used_torque),
         "input_member": gear_set.operating.input_member,
         "fixed_member": gear_set.operating.fixed_member,
         "speed": speed,

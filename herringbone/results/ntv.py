@@ -45,7 +45,7 @@ class NtvResult(ResponseResult):
         out["separation"] = ds["separation"].values.astype(bool).tolist()
         out["method"] = str(ds.attrs.get("method", ""))
         out["mesh_model"] = str(ds.attrs.get("mesh_model", ""))
-        out["torque_n_m"] = float(ds.attrs.get("torque_nm", np.nan))
+        out["torque_nm"] = float(ds.attrs.get("torque_nm", np.nan))
         out["fallback"] = ds["fallback"].values.astype(bool).tolist()
         out["converged"] = ds["converged"].values.astype(bool).tolist()
         out["iterations"] = ds["iterations"].values.astype(int).tolist()

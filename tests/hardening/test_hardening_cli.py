@@ -66,7 +66,7 @@ def test_torque_flag_units(capsys):
                                     "--format", "json")
     assert rc == 0, err
     assert json.loads(out_kn) == json.loads(out_plain)
-    assert json.loads(out_kn)["torque_n_m"] == 2000.0
+    assert json.loads(out_kn)["torque_nm"] == 2000.0
 
 
 def test_example_prints_studies_too(capsys):

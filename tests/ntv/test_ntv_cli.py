@@ -18,7 +18,7 @@ def test_ntv_json_schema(capsys):
     data = json.loads(capsys.readouterr().out)
     assert {"mesh_frequency_hz", "meshes", "force_max_n", "force_rms_n", "dynamic_factor",
             "peaks", "separation", "method"} <= set(data)
-    assert data["method"] == "hb" and data["mesh_model"] == "III" and data["torque_n_m"] == 1000
+    assert data["method"] == "hb" and data["mesh_model"] == "III" and data["torque_nm"] == 1000
     n_f, n_m = len(data["mesh_frequency_hz"]), len(data["meshes"])
     assert (n_f, n_m) == (4, 16)
     for key in ("force_max_n", "force_rms_n", "dynamic_factor", "separation"):

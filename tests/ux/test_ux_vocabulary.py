@@ -117,7 +117,7 @@ def test_every_json_document_carries_the_same_metadata_keys(documents):
         assert set(meta) == set(METADATA_KEYS), name
         assert meta["gear_set"] == "sondkar2012" and meta["kind"] == "double-helical", name
         assert meta["planets"] == 4 and meta["analysis"] and meta["method"], name
-        assert meta["torque_n_m"] == pytest.approx(2000.0), name
+        assert meta["torque_nm"] == pytest.approx(2000.0), name
     assert documents["response"]["metadata"]["stagger_deg"] == pytest.approx(90.0)
     assert documents["phasing"]["metadata"]["stagger_deg"] == pytest.approx(90.0)
     assert documents["campbell"]["metadata"]["stagger_deg"] == pytest.approx(0.0)
@@ -211,7 +211,7 @@ def test_results_carry_metadata_in_json_and_netcdf(results, tmp_path):
                 assert got == want, key
     meta = json.loads(results["response"].to_json())["metadata"]
     assert meta["stagger_deg"] == pytest.approx(math.degrees(0.5))
-    assert meta["method"] == "modal" and meta["torque_n_m"] == pytest.approx(2000.0)
+    assert meta["method"] == "modal" and meta["torque_nm"] == pytest.approx(2000.0)
 
 
 def test_tables_use_one_set_of_column_names(results):

@@ -27,3 +27,21 @@ def test_response_table_without_torque_has_no_nan(tmp_path):
     rows = [line.split() for line in table.splitlines() if line.startswith(("sp1L", "rp1L"))]
     assert rows and all(row[3] == "-" for row in rows)  # the max K_D column
     assert float(rows[0][1]) > 0  # the dynamic forces are still there
+
+
+def test_element_load_table_says_how_a_negative_torque_is_read(tmp_path):
+    """At -T the static loads are those of +T (drive flanks): the table says so."""
+    from herringbone.results.element_force import element_force_table
+
+    path = tmp_path / "reverse.toml"
+    path.write_text('extends = "example:sondkar2012"\nname = "reverse"\n'
+                    '[operating]\ninput_torque = "-500 N*m"\n')
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ArrangementNote)
+        model = hb.build_model(hb.load_gear_set(path))
+    result = forced_response(model, [500.0, 1300.0])
+    table = element_force_table(result.dataset)
+    assert "negative torque" in table
+    assert "negative torque" not in element_force_table(
+        forced_response(hb.build_model(hb.load_gear_set("example:sondkar2012")),
+                        [500.0, 1300.0]).dataset)
