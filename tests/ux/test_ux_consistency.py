@@ -95,3 +95,31 @@ def test_single_sided_mesh_titles_have_no_side():
     fig = plot_sweep({"single": result}, "force_max", ["sp1L"])
     titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
     assert titles and all("left" not in t and "sp1L" not in t for t in titles)
+
+
+@pytest.mark.parametrize("limit", ["1e30", "2e7"])
+def test_ring_limits_above_the_plausible_range_are_one_line(capsys, limit):
+    """An absurd mode limit was a pydantic traceback from ring.elastic.mode_limit."""
+    code = main(["ring", "example:sondkar2012_thin_ring", "--limits", "5000", "--limits", limit])
+    _one_line_error(capsys, code, "--limits")
+
+
+def test_ring_max_frequency_beyond_the_reduced_models_is_one_line(capsys):
+    """More full-model modes below --max-frequency than a reduced model has: was a numpy
+    broadcast traceback."""
+    code = main(["ring", "example:sondkar2012_thin_ring", "--limits", "5000",
+                 "--max-frequency", "1e30"])
+    _one_line_error(capsys, code, "--max-frequency")
+
+
+@pytest.mark.parametrize("span", ["2e6:8000", "8000:2e6", "8000:2e6:5"])
+def test_ntv_branch_bounds_hold_without_count(capsys, span):
+    """The upper bound was checked only with a COUNT: 2e6:8000 ran a branch from 2 MHz."""
+    err = _one_line_error(capsys, main(["ntv-branch", SET, "--mesh-freq", span]), "--mesh-freq")
+    assert repr(span) in err  # the flag as typed
+
+
+def test_ntv_branch_count_messages_quote_the_flag_as_typed(capsys):
+    err = _one_line_error(capsys, main(["ntv-branch", SET, "--mesh-freq", "8000:9000:1e9"]),
+                          "--mesh-freq")
+    assert "'8000:9000:1e9'" in err  # was '8000.0:9000.0:1e9'
