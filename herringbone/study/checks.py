@@ -4,7 +4,10 @@ Refused here in one line naming the parameter (``parameters[i] (its path or name
 not case by case: a list index the base gear set does not have (``errors.planets.5.runout``
 with four planet tables), a planet number beyond the planet count, a value that is not finite
 (NaN, inf), a negative tolerance or standard deviation, and a tolerance band the varied field
-itself finds implausible (``"25 m"`` for a pin-hole deviation).
+itself finds implausible (``"25 m"`` for a pin-hole deviation), and a band whose ends the
+varied field refuses (``nominal`` +- ``tolerance`` of a uniform or normal draw, ``low`` and
+``high``, ``nominal`` +- 3 ``std``: a runout of 0 +- 10 um, which is negative for half the
+draws, or a pin error band past the normal module), which would fail its cases one by one.
 """
 
 from __future__ import annotations
@@ -111,6 +114,69 @@ def _bands(i, p, base: dict) -> None:
                                   f"{value!r} for {p.path}: {exc.problem}") from None
 
 
+def _band_ends(i, p, base_set: GearSet) -> list[tuple[str, str, float]]:
+    """(attr, which end, SI value) of the ends of a random parameter's band."""
+    from herringbone.study.schema import nominal_value
+
+    if p.distribution == "uniform" and p.low is not None and p.high is not None:
+        return [("low", "low", _si(p.low, parameter_field(i, p, "low"))),
+                ("high", "high", _si(p.high, parameter_field(i, p, "high")))]
+    if p.nominal is not None:
+        nominal = _si(p.nominal, parameter_field(i, p, "nominal"))
+    else:
+        nominal = nominal_value(base_set, p.path)
+        if not isinstance(nominal, float):
+            return []  # refused by the schema's nominal check
+    if p.tolerance is not None and (p.distribution == "uniform" or p.std is None):
+        width = abs(_si(p.tolerance, parameter_field(i, p, "tolerance")))
+        attr, what = "tolerance", "tolerance"
+    elif p.std is not None:
+        width = 3 * abs(_si(p.std, parameter_field(i, p, "std")))
+        attr, what = "std", "3 std"
+    else:
+        return []
+    return [(attr, f"nominal - {what}", nominal - width),
+            (attr, f"nominal + {what}", nominal + width)]
+
+
+def _band_range(i, p, base: dict, base_set: GearSet) -> None:
+    """The band's ends put in the varied field: its own checks (range, module) judge them."""
+    if p.path is None or not p.random:
+        return
+    for attr, which, value in _band_ends(i, p, base_set):
+        try:
+            parse_gear_set(apply_overrides(base, {p.path: value}))
+        except ConfigError as exc:
+            if exc.field == p.path or exc.problem.startswith(f"{p.path} "):
+                raise ConfigError(parameter_field(i, p, attr),
+                                  f"the band end {which} = {value:.6g} (SI) is refused for "
+                                  f"{p.path}: {exc.problem}") from None
+
+
+def check_analyses(study) -> None:
+    """Refuse, in one line, an ``[analyses.load_sharing]`` or ``[analyses.error_response]``
+    torque or angle that every case would fail on (non-finite, wrong unit, implausible, a
+    torque <= 0).
+
+    Raises
+    ------
+    ConfigError
+    """
+    from herringbone.units import to_si
+
+    for name in ("load_sharing", "error_response"):
+        spec = getattr(study.analyses, name)
+        if spec is None:
+            continue
+        if spec.torque is not None:
+            field = f"analyses.{name}.torque"
+            torque = to_si(spec.torque, "torque", field)
+            if not torque > 0:
+                raise ConfigError(field, f"the input torque must be > 0 N m, got {spec.torque!r}")
+        if name == "load_sharing":
+            to_si(spec.angle, "angle", f"analyses.{name}.angle")
+
+
 def check_parameters(study, base_set: GearSet) -> None:
     """Refuse bad study parameters in one line (see the module docstring).
 
@@ -133,3 +199,4 @@ def check_parameters(study, base_set: GearSet) -> None:
         _indices(i, p, base)
         _planet_numbers(i, p, base_set, counts)
         _bands(i, p, base)
+        _band_range(i, p, base, base_set)

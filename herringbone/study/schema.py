@@ -246,9 +246,10 @@ def load_study(source: str | Path | dict) -> Study:
     for i, parameter in enumerate(study.parameters):
         for path in parameter.all_paths:
             check_path(path, f"parameters[{i}].path")
-    from herringbone.study.checks import check_parameters
+    from herringbone.study.checks import check_analyses, check_parameters
 
     check_parameters(study, base_set)  # indices, planet numbers, NaN, signs, bands
+    check_analyses(study)  # load-sharing / error-response torque and angle
     for i, parameter in enumerate(study.parameters):
         if parameter.random and not isinstance(nominal_value(base_set, parameter.path), float):
             if parameter.nominal is None:
