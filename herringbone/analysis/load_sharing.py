@@ -185,6 +185,17 @@ def _check_torques(torque) -> np.ndarray:
     return t
 
 
+def _check_angle(angle) -> float:
+    """The position ``angle`` (rad) as a finite float, or one line naming ``angle``."""
+    try:
+        value = float(angle)
+    except (TypeError, ValueError):
+        raise ConfigError("angle", f"expected a number (rad), got {angle!r}") from None
+    if not np.isfinite(value):
+        raise ConfigError("angle", f"must be finite, got {angle!r}")
+    return value
+
+
 def load_sharing(
     model_or_gear_set: Model | GearSet,
     torque=None,
@@ -225,6 +236,7 @@ def load_sharing(
         gear_set = model_or_gear_set
         system = static_contact_system(gear_set)
     torques = _check_torques(gear_set.operating.input_torque if torque is None else torque)
+    angle = _check_angle(angle)
     errs = gear_set.errors if errors is None else errors
     e = error_harmonics(system.model, errs).at(angle)
     forces, residual = [], []
@@ -254,6 +266,6 @@ def k_gamma(gear_set: GearSet, torque: float | None = None, angle: float = 0.0) 
     """K_gamma of one case (fast path for tolerance studies: mesh space only)."""
     system = static_contact_system(gear_set)
     t = float(_check_torques(gear_set.operating.input_torque if torque is None else torque)[0])
-    e = error_harmonics(system.model, gear_set.errors).at(angle)
+    e = error_harmonics(system.model, gear_set.errors).at(_check_angle(angle))
     planet = system.planet_rows @ system.solve(t, e, dofs=False).mesh_force
     return float(planet.max() / planet.mean())

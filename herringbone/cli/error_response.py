@@ -82,6 +82,13 @@ def error_response_command(
         typer.echo(f"warning: the periodic solve did not converge at {len(bad)} mesh "
                    f"frequencies (first {bad[0]:g} Hz; teeth separate there): those points "
                    "are flagged converged = false", err=True)
+    loss = result.dataset["contact_loss"].values.astype(bool)
+    if mesh_model != "ntv" and loss.any():
+        bad = result.dataset["mesh_frequency"].values[loss]
+        typer.echo(f"warning: a mesh force reaches zero at {len(bad)} mesh frequencies (first "
+                   f"{bad[0]:g} Hz): the {mesh_model} superposition does not hold there (teeth "
+                   "separate); those points are flagged contact_loss, their dynamic loads are "
+                   "not a solution: use --mesh-model ntv", err=True)
     write_result(result, fmt, out, result.table(), result.to_json(), metadata=run_metadata(
         model, analysis="manufacturing-error response", method=mesh_model, torque=torque_nm,
         speed="the input speed follows each mesh frequency (error orders are shaft orders)"))
