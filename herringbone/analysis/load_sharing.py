@@ -64,6 +64,25 @@ class StaticSolution:
         return self.mesh_force > 0
 
 
+def _mechanism_error(gear_set: GearSet, count: int) -> ConfigError:
+    """One line for a train with more free rigid-body motions than the gear-train rotation,
+    naming the support that is missing."""
+    cannot = f"the gear train cannot carry torque: {count} free rigid-body motions"
+    fixed = gear_set.operating.fixed_member
+    if not getattr(getattr(gear_set, fixed).support, "torsional", 0):
+        return ConfigError(f"{fixed}.support.torsional",
+                           f"{cannot} (the fixed member {fixed!r} needs a torsional support)")
+    if gear_set.sun.support.radial == 0 and gear_set.ring.support.radial == 0:
+        # The sun and the ring translating together, the planets turning on their pins,
+        # strain no mesh: a mechanism (two motions in the plane).
+        return ConfigError("ring.support.radial",
+                           f"{cannot}: the sun and the ring both float radially "
+                           "(sun.support.radial = ring.support.radial = 0), a mechanism with "
+                           "the planets turning on their pins; give one of them a radial support")
+    return ConfigError("supports", f"{cannot} (`herringbone modes CONFIG` lists them as rigid "
+                       "modes); give the member that floats a support")
+
+
 class StaticContactSystem:
     """Error- and torque-independent part of the static contact problem of one model.
 
@@ -76,12 +95,7 @@ class StaticContactSystem:
         self.model = model
         rigid = rigid_modes(model)
         if rigid.shape[1] > 1:
-            fixed = model.gear_set.operating.fixed_member
-            raise ConfigError(
-                f"{fixed}.support.torsional",
-                f"the gear train cannot carry torque: {rigid.shape[1]} free rigid-body motions "
-                f"(the fixed member {fixed!r} needs a torsional support)",
-            )
+            raise _mechanism_error(model.gear_set, rigid.shape[1])
         self.rigid = rigid
         self.deflated = model.deflated_stiffness(rigid)
         unit = static_torque(model, 1.0, rigid)
