@@ -133,6 +133,9 @@ class ErrorResponseResult(DatasetResult):
                 f"{ds.attrs.get('torque_nm'):g} N m, sources: {ds.attrs.get('sources')}",
                 f"{'f_mesh (Hz)':>12} {'K_gamma,dyn':>11} {'max line (N)':>12} "
                 f"{'at order':>9} {'sensor (N)':>10} {'loss':>5}"]
+        converged = ds["converged"].values if "converged" in ds else None
+        if converged is not None:  # ntv: a point that did not converge is not a solution
+            rows[-1] += f" {'converged':>9}"
         orders = ds["line_order"].values
         for a, f in enumerate(ds["mesh_frequency"].values):
             amp = ds["spectrum"].values[a]
@@ -141,6 +144,11 @@ class ErrorResponseResult(DatasetResult):
             rows.append(f"{f:12.1f} {ds['k_gamma_dynamic'].values[a]:11.4f} "
                         f"{amp[b].max():12.2f} {orders[b]:9.4f} {sensor:10.2f} "
                         f"{int(ds['contact_loss'].values[a]):5d}")
+            if converged is not None:
+                rows[-1] += f" {'yes' if converged[a] else 'NO':>9}"
+        if converged is not None and not converged.all():
+            rows.append("# converged NO: the periodic solve stopped short (teeth separate); "
+                        "those values are not a solution")
         return "\n".join(rows)
 
     def plot(self, mesh_frequency_hz: float | None = None, mesh: str = "sp1L"):

@@ -46,3 +46,22 @@ def test_contact_loss_in_the_superposition_is_a_warning_line(capsys):
     assert len(warnings) == 1 and "contact_loss" in warnings[0] and "ntv" in warnings[0]
     assert main(["error-response", RUNOUT, "--mesh-model", model]) == 0  # 2000 N m: in contact
     assert "warning:" not in capsys.readouterr().err
+
+
+def test_the_ntv_table_marks_points_that_did_not_converge():
+    from herringbone.analysis.error_response import error_response
+    from herringbone.results.error_response import ErrorResponseResult
+
+    ds = error_response(load_gear_set(RUNOUT), [1000.0, 2000.0]).dataset
+    assert "converged" not in ds.data_vars and "converged" not in error_response_table(ds)
+    ds = ds.assign(converged=("mesh_frequency", [True, False]))
+    rows = ErrorResponseResult(ds).table().splitlines()
+    assert rows[1].split()[-1] == "converged"
+    assert rows[2].split()[-1] == "yes" and rows[3].split()[-1] == "NO"
+    assert rows[-1].startswith("# converged NO") and "not a solution" in rows[-1]
+
+
+def error_response_table(ds) -> str:
+    from herringbone.results.error_response import ErrorResponseResult
+
+    return ErrorResponseResult(ds).table()
