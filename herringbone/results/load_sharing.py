@@ -6,7 +6,8 @@ summed over its sides, N; ``load_sharing_factor`` (torque, planet): planet load 
 load; ``k_gamma`` (torque): the largest factor; ``left_share`` (torque, planet, double-helical
 sets only): left-side fraction of the planet load (0.5 for a planet that carries nothing);
 ``mesh_force_n`` (torque, mesh), N; ``in_contact`` (torque, mesh) bool;
-``equilibrium_residual`` (torque): relative residual of the static equilibrium. Attributes ``angle_rad`` (position), ``gear_set``.
+``equilibrium_residual`` (torque): relative residual of the static equilibrium.
+Attributes ``angle_rad`` (position), ``gear_set``.
 """
 
 from __future__ import annotations
