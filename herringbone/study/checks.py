@@ -114,17 +114,31 @@ def _bands(i, p, base: dict) -> None:
                                   f"{value!r} for {p.path}: {exc.problem}") from None
 
 
+def _base_value(base_set: GearSet, path: str):
+    """The base gear set's value at ``path`` (SI float), or None (unset, not a number)."""
+    current = base_set
+    for segment in path.split("."):
+        if isinstance(current, list):
+            index = int(segment)
+            current = current[index] if index < len(current) else None
+        else:
+            current = getattr(current, segment, None)
+        if current is None:
+            return None
+    if isinstance(current, bool) or not isinstance(current, int | float):
+        return None
+    return float(current)
+
+
 def _band_ends(i, p, base_set: GearSet) -> list[tuple[str, str, float]]:
     """(attr, which end, SI value) of the ends of a random parameter's band."""
-    from herringbone.study.schema import nominal_value
-
     if p.distribution == "uniform" and p.low is not None and p.high is not None:
         return [("low", "low", _si(p.low, parameter_field(i, p, "low"))),
                 ("high", "high", _si(p.high, parameter_field(i, p, "high")))]
     if p.nominal is not None:
         nominal = _si(p.nominal, parameter_field(i, p, "nominal"))
     else:
-        nominal = nominal_value(base_set, p.path)
+        nominal = _base_value(base_set, p.path)
         if not isinstance(nominal, float):
             return []  # refused by the schema's nominal check
     if p.tolerance is not None and (p.distribution == "uniform" or p.std is None):

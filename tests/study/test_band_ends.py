@@ -89,3 +89,11 @@ def test_a_bad_analysis_torque_or_angle_is_refused_at_load(analysis, key, value,
         load_study(dict(BASE, parameters=[parameter], analyses=analyses,
                         metrics=[{"kind": metric}]))
     assert info.value.field == f"analyses.{analysis}.{key}" and needle in info.value.problem
+
+
+def test_without_a_nominal_the_base_value_is_the_band_centre():
+    # The base's planet-1 runout is 0: a +-5 um band about it reaches -5 um.
+    with pytest.raises(ConfigError) as info:
+        _load({"path": RUNOUT, "distribution": "uniform", "tolerance": "5 um"})
+    assert info.value.field == f"parameters[0] ({RUNOUT}).tolerance"
+    _load({"path": PIN, "distribution": "uniform", "tolerance": "5 um"})  # signed: fine
