@@ -280,4 +280,4 @@ def coordinate_units(study: Study) -> dict[str, str]:
 
 def case_gear_set(base: dict, case: Case) -> GearSet:
     """The validated gear set of one case (raises ConfigError for invalid values)."""
-    return parse_gear_set(apply_overrides(base, case.overrides), f"case {case.id}")
+    return parse_gear_set(apply_overrides(base, case.overrides), f"case {case.id + 1}")
