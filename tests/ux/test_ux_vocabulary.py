@@ -153,8 +153,10 @@ def test_the_same_quantity_has_the_same_key_in_every_sweep(documents):
         for key, value in _leaves(doc):
             if key in unit_free or not _numeric(value):
                 continue
-            assert re.search(r"_(hz|n|m|rpm|deg|rad|n_m|hz_per_rpm|n_per_m|n_per_mm_um)$", key), (
+            # nm: N m, torques only (torque_nm, as the load-sharing interface names it)
+            assert re.search(r"_(hz|n|m|rpm|deg|rad|nm|hz_per_rpm|n_per_m|n_per_mm_um)$", key), (
                 name, key)
+            assert not key.endswith("_nm") or key.startswith("torque"), (name, key)
             assert key == key.lower(), (name, key)
     # Mode and branch numbers a person reads start at 1 in every command.
     assert documents["modes"]["modes"][0]["index"] == 1
