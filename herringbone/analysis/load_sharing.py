@@ -64,6 +64,25 @@ class StaticSolution:
         return self.mesh_force > 0
 
 
+def _mechanism_error(gear_set: GearSet, count: int) -> ConfigError:
+    """One line for a train with more free rigid-body motions than the gear-train rotation,
+    naming the support that is missing."""
+    cannot = f"the gear train cannot carry torque: {count} free rigid-body motions"
+    fixed = gear_set.operating.fixed_member
+    if not getattr(getattr(gear_set, fixed).support, "torsional", 0):
+        return ConfigError(f"{fixed}.support.torsional",
+                           f"{cannot} (the fixed member {fixed!r} needs a torsional support)")
+    if gear_set.sun.support.radial == 0 and gear_set.ring.support.radial == 0:
+        # The sun and the ring translating together, the planets turning on their pins,
+        # strain no mesh: a mechanism (two motions in the plane).
+        return ConfigError("ring.support.radial",
+                           f"{cannot}: the sun and the ring both float radially "
+                           "(sun.support.radial = ring.support.radial = 0), a mechanism with "
+                           "the planets turning on their pins; give one of them a radial support")
+    return ConfigError("supports", f"{cannot} (`herringbone modes CONFIG` lists them as rigid "
+                       "modes); give the member that floats a support")
+
+
 class StaticContactSystem:
     """Error- and torque-independent part of the static contact problem of one model.
 
@@ -76,12 +95,7 @@ class StaticContactSystem:
         self.model = model
         rigid = rigid_modes(model)
         if rigid.shape[1] > 1:
-            fixed = model.gear_set.operating.fixed_member
-            raise ConfigError(
-                f"{fixed}.support.torsional",
-                f"the gear train cannot carry torque: {rigid.shape[1]} free rigid-body motions "
-                f"(the fixed member {fixed!r} needs a torsional support)",
-            )
+            raise _mechanism_error(model.gear_set, rigid.shape[1])
         self.rigid = rigid
         self.deflated = model.deflated_stiffness(rigid)
         unit = static_torque(model, 1.0, rigid)
@@ -185,6 +199,17 @@ def _check_torques(torque) -> np.ndarray:
     return t
 
 
+def _check_angle(angle) -> float:
+    """The position ``angle`` (rad) as a finite float, or one line naming ``angle``."""
+    try:
+        value = float(angle)
+    except (TypeError, ValueError):
+        raise ConfigError("angle", f"expected a number (rad), got {angle!r}") from None
+    if not np.isfinite(value):
+        raise ConfigError("angle", f"must be finite, got {angle!r}")
+    return value
+
+
 def load_sharing(
     model_or_gear_set: Model | GearSet,
     torque=None,
@@ -225,6 +250,7 @@ def load_sharing(
         gear_set = model_or_gear_set
         system = static_contact_system(gear_set)
     torques = _check_torques(gear_set.operating.input_torque if torque is None else torque)
+    angle = _check_angle(angle)
     errs = gear_set.errors if errors is None else errors
     e = error_harmonics(system.model, errs).at(angle)
     forces, residual = [], []
@@ -254,6 +280,6 @@ def k_gamma(gear_set: GearSet, torque: float | None = None, angle: float = 0.0) 
     """K_gamma of one case (fast path for tolerance studies: mesh space only)."""
     system = static_contact_system(gear_set)
     t = float(_check_torques(gear_set.operating.input_torque if torque is None else torque)[0])
-    e = error_harmonics(system.model, gear_set.errors).at(angle)
+    e = error_harmonics(system.model, gear_set.errors).at(_check_angle(angle))
     planet = system.planet_rows @ system.solve(t, e, dofs=False).mesh_force
     return float(planet.max() / planet.mean())
