@@ -25,6 +25,8 @@ from herringbone.analysis.error_periodic import (
     NEWTON_TOL,
     PeriodicProblem,
     PeriodicSolver,
+    PeriodicState,
+    analysis,
     check_size,
 )
 from herringbone.analysis.error_time import NewmarkSolver
@@ -76,7 +78,13 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             r, t = receptance.batch(w, springs)
             r = np.concatenate([problem.compliance[None].astype(complex), r])
             solver = PeriodicSolver(problem, r)
-            state = solver.solve(guess)
+            start = solver.initial() if guess is None else guess
+            if problem.n_time > LONG_PERIOD_SAMPLES and not solver.forces(start)[1].all():
+                # a long period whose start already separates: Newton-GMRES at this size
+                # stalls for many minutes; integrate in time directly
+                state = _unsolved(solver, start)
+            else:
+                state = solver.solve(guess)
             state, how, periodicity = _fallback(problem, solver, state, receptance, freq)
             guess = state.deflection if state.converged else None
             states.append(state)
@@ -86,6 +94,18 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             if progress is not None:
                 progress(i + 1, len(f))
     return states, np.array(sensors), methods, np.array(periodicities)
+
+
+#: Time samples of a common period beyond which a separating start goes straight to time
+#: integration (and is not refined by harmonic balance afterwards).
+LONG_PERIOD_SAMPLES = 16_384
+
+
+def _unsolved(solver: PeriodicSolver, x: np.ndarray) -> PeriodicState:
+    """The state of ``x`` as an unconverged harmonic-balance result (a start to integrate)."""
+    f, h, n = solver.forces(x)
+    return PeriodicState(x, analysis(f, solver.p.size), n, f, 1.0 - h.mean(axis=0),
+                         0, False, math.nan)
 
 
 def _fallback(problem, solver, state, receptance, freq):
@@ -99,6 +119,8 @@ def _fallback(problem, solver, state, receptance, freq):
     if not integrator.feasible:  # the period is too long to integrate three times
         return state, "harmonic balance", math.nan
     timed = integrator.integrate(state.drive)
+    if problem.n_time > LONG_PERIOD_SAMPLES:  # Newton at this size stalls: keep the integration
+        return timed.state, "time integration", timed.periodicity
     refined = solver.solve(timed.state.deflection, retry=False)  # the superposition failed
     if refined.converged:
         return refined, "harmonic balance from time integration", timed.periodicity

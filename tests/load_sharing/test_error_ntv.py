@@ -140,3 +140,24 @@ def test_a_separated_point_comes_back_converged_by_time_integration(tmp_path, ca
     assert data["converged"] == [True] and "did not converge" not in captured.err
     assert data["method"][0] in ("time integration", "harmonic balance from time integration")
     assert data["periodicity"][0] <= PERIODIC_TOL
+
+
+@pytest.mark.slow
+def test_a_long_period_that_separates_goes_straight_to_time_integration(monkeypatch):
+    """Beyond LONG_PERIOD_SAMPLES a separating start is integrated at once (Newton-GMRES on
+    65,536 samples stalled for over 25 minutes on the bundled sun + planet case, L = 1833).
+    Forcing that path on the 110 um planet-runout case (L = 39) gives the periodic state the
+    default path reaches: the same planet loads, to the periodicity tolerance of the two
+    integrations (they start from different states)."""
+    import herringbone.analysis.error_ntv as error_ntv
+    from herringbone.analysis.error_response import error_response
+    from herringbone.analysis.error_time import PERIODIC_TOL
+
+    gs = variant({"errors": {"planets": [{"planet": 1, "runout": "110 um"}]}})
+    default = error_response(gs, [1000.0], mesh_model="ntv", torque=667.0).dataset
+    monkeypatch.setattr(error_ntv, "LONG_PERIOD_SAMPLES", 0)
+    direct = error_response(gs, [1000.0], mesh_model="ntv", torque=667.0).dataset
+    assert str(direct["method"].values[0]) == "time integration"
+    assert bool(direct["converged"].values[0]) and bool(direct["contact_loss"].values[0])
+    load_d, load_i = direct["planet_load_max"].values, default["planet_load_max"].values
+    np.testing.assert_allclose(load_d, load_i, rtol=100 * PERIODIC_TOL)
