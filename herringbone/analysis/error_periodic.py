@@ -94,8 +94,11 @@ class PeriodicProblem:
 
     def samples(self):
         """``k(t)`` and ``e(t)`` on the grid, shape (time, mesh)."""
-        tau = 2 * np.pi * np.arange(self.n_time) / self.n_time  # phase of the period
-        k = np.broadcast_to(self.kbar, (self.n_time, self.kbar.size)).copy()
+        return self.samples_at(2 * np.pi * np.arange(self.n_time) / self.n_time)
+
+    def samples_at(self, tau: np.ndarray):
+        """``k(t)`` and ``e(t)`` at the phases ``tau`` of the period, shape (time, mesh)."""
+        k = np.broadcast_to(self.kbar, (tau.size, self.kbar.size)).copy()
         for order, kap in self.stiffness.items():
             k += (np.exp(1j * order * self.period * tau)[:, None] * kap).real
         e = np.broadcast_to(self.mean_error, k.shape).copy()

@@ -103,7 +103,7 @@ class NewmarkSolver:
         self.s_inv_b = self.s_inv @ self.vl.T  # (mode_l, mesh)
         self.g = self.vl @ self.s_inv_b  # (mesh, mesh)
         tau = 2 * np.pi * np.arange(self.n_time) / self.n_time
-        self.k, self.e = _samples(problem, tau)
+        self.k, self.e = problem.samples_at(tau)
 
     def start(self, drive: np.ndarray):
         """Modal state ``(eta, eta')`` at ``t = 0`` of a periodic drive ``N_n`` (harmonic, mesh)."""
@@ -210,14 +210,3 @@ class NewmarkSolver:
     def _n(self, u, j):
         f = np.where(u > self.e[j], self.k[j] * (u - self.e[j]), 0.0)
         return self.p.kbar * u - f
-
-
-def _samples(problem: PeriodicProblem, tau: np.ndarray):
-    """``k(t)`` and ``e(t)`` at the phases ``tau`` of the period, shape (time, mesh)."""
-    k = np.broadcast_to(problem.kbar, (tau.size, problem.kbar.size)).copy()
-    for order, kap in problem.stiffness.items():
-        k += (np.exp(1j * order * problem.period * tau)[:, None] * kap).real
-    e = np.broadcast_to(problem.mean_error, k.shape).copy()
-    for n, amp in problem.lines:
-        e += (np.exp(1j * n * tau)[:, None] * amp).real
-    return k, e
