@@ -9,13 +9,12 @@ instead of hiding the others.
 from __future__ import annotations
 
 import importlib
-import time
-import traceback
 from collections.abc import Callable
 from pathlib import Path
 
 from herringbone.errors import HerringboneError
 from herringbone.report.html import Report
+from herringbone.report.sections import run_sections
 
 EXAMPLE = "example:sondkar2012"
 
@@ -121,23 +120,6 @@ def run_demo(
         "`herringbone example sondkar2012`). Tables are written beside this page as CSV and "
         "netCDF."
     )
-    timings, failures = [], []
-    for name, target in SECTIONS:
-        if name not in chosen:
-            continue
-        progress(f"demo: {name} ...")
-        start = time.perf_counter()
-        try:
-            _resolve(target)(report, out)
-        except Exception as exc:  # one failing section must not hide the others
-            failures.append(name)
-            report.heading(f"{name}: failed")
-            report.preformatted("".join(traceback.format_exception(exc)))
-        timings.append([name, time.perf_counter() - start, "failed" if name in failures else "ok"])
-        report.write(path)
-    report.heading("Run time")
-    report.table(["section", "seconds", "status"], timings)
-    report.write(path)
-    if failures:
-        raise HerringboneError(f"demo: sections failed: {', '.join(failures)} (see {path})")
-    return path
+    sections = [(name, lambda target=target: _resolve(target)(report, out))
+                for name, target in SECTIONS if name in chosen]
+    return run_sections(report, path, sections, "demo", progress)

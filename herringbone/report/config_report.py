@@ -10,8 +10,6 @@ The demo's comparisons with the dissertation are left out: they hold for its exa
 
 from __future__ import annotations
 
-import time
-import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +19,7 @@ import numpy as np
 from herringbone.errors import ConfigError, HerringboneError
 from herringbone.files import write_text_atomic
 from herringbone.report.html import Report
+from herringbone.report.sections import run_sections
 
 SECTIONS = ("modes", "excitation", "response", "campbell")
 
@@ -191,24 +190,6 @@ def config_report(config, out: Path, *, sections=None, options: ReportOptions | 
                 f"{gs.operating.input_member}, fixed {gs.operating.fixed_member}, torque "
                 f"{gs.operating.input_torque:g} N m. Tables are written beside this page as "
                 "CSV and netCDF.")
-    timings, failures = [], []
-    for name in SECTIONS:
-        if name not in chosen:
-            continue
-        progress(f"report: {name} ...")
-        start = time.perf_counter()
-        try:
-            _RUN[name](report, out, ctx, options)
-        except Exception as exc:  # one failing section must not hide the others
-            failures.append(name)
-            report.heading(f"{name}: failed")
-            report.preformatted("".join(traceback.format_exception(exc)))
-        timings.append([name, round(time.perf_counter() - start, 2),
-                        "failed" if name in failures else "ok"])
-        report.write(path)
-    report.heading("Run time")
-    report.table(["section", "seconds", "status"], timings)
-    report.write(path)
-    if failures:
-        raise HerringboneError(f"report: sections failed: {', '.join(failures)} (see {path})")
-    return path
+    sections = [(name, lambda name=name: _RUN[name](report, out, ctx, options))
+                for name in SECTIONS if name in chosen]
+    return run_sections(report, path, sections, "report", progress, digits=2)
