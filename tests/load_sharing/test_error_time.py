@@ -17,9 +17,10 @@ from tests.conftest import variant
 F_MESH, TORQUE = 1000.0, 667.0
 
 
-@pytest.fixture(scope="module")
-def in_contact():
-    gs = variant({"errors": {"planets": [{"planet": 1, "runout": "20 um"}]}})
+def _planet_runout(runout: str):
+    """The periodic problem of a planet-1 runout at ``TORQUE`` and ``F_MESH`` (4 harmonics):
+    its static system, error harmonics, problem, receptance and harmonic-balance solver."""
+    gs = variant({"errors": {"planets": [{"planet": 1, "runout": runout}]}})
     system = static_contact_system(gs)
     model = system.model
     h = error_harmonics(model, gs.errors)
@@ -29,7 +30,14 @@ def in_contact():
     rec = _dynamic_system(gs).receptance
     n = np.arange(1, problem.size + 1)
     r, _ = rec.batch(2 * np.pi * F_MESH * n / problem.period, np.zeros((1, model.dofs.size)))
-    hb = PeriodicSolver(problem, np.concatenate([problem.compliance[None], r])).solve()
+    solver = PeriodicSolver(problem, np.concatenate([problem.compliance[None], r]))
+    return system, h, problem, rec, solver
+
+
+@pytest.fixture(scope="module")
+def in_contact():
+    _, _, problem, rec, solver = _planet_runout("20 um")
+    hb = solver.solve()
     timed = NewmarkSolver(problem, rec, F_MESH).integrate(hb.drive)
     return problem, hb, timed
 
@@ -61,17 +69,8 @@ def test_separated_case_integration_and_harmonic_balance_agree():
     to its deflection truncated to H harmonics), plus the time-step error (1e-4 of the peak)."""
     from herringbone.analysis.error_periodic import synthesis
 
-    gs = variant({"errors": {"planets": [{"planet": 1, "runout": "90 um"}]}})
-    system = static_contact_system(gs)
+    system, h, problem, rec, solver = _planet_runout("90 um")
     model = system.model
-    h = error_harmonics(model, gs.errors)
-    mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
-    problem = periodic_problem(model, system, h, mu, _stiffness_kappa(model, None, TORQUE),
-                               TORQUE, 4)
-    rec = _dynamic_system(gs).receptance
-    n = np.arange(1, problem.size + 1)
-    r, _ = rec.batch(2 * np.pi * F_MESH * n / problem.period, np.zeros((1, model.dofs.size)))
-    solver = PeriodicSolver(problem, np.concatenate([problem.compliance[None], r]))
     first = solver.solve()
     timed = NewmarkSolver(problem, rec, F_MESH).integrate(first.drive)
     assert timed.converged and timed.state.separation.max() > 0.05
