@@ -46,17 +46,20 @@ NEWTON_STEPS = 80  # at most, in the fallback
 
 @lru_cache(maxsize=32)
 def _tables(harmonics: tuple, n: int):
-    """Sampling basis, fine phase table and Taylor operator of one harmonic set.
+    """Sampling bases, fine phase tables and Taylor operators of one harmonic set.
 
     Returns
     -------
     basis_t : ndarray of float32, shape (n, 2 harmonic)
-        Columns interleaved ``(cos l t, -sin l t)``: ``basis_t @ pairs.T`` samples
-        ``Re X e^{ilt}`` with ``pairs`` the (re, im) view of the complex amplitudes.
-    phases : ndarray of complex, shape (n QUANTA, harmonic)
-        ``exp(i l t)`` on the fine grid ``t = 2 pi m / (n QUANTA)``.
-    taylor : ndarray, shape (TAYLOR_ORDER + 1, 2 harmonic)
-        ``c = taylor @ pairs(Z)``: ``c_k = Re sum_l Z_l (i l)^k / k!``.
+        Columns interleaved ``(cos l t, -sin l t)``: ``basis_t @ pairs`` samples
+        ``Re sum_l X_l e^{ilt}``, ``pairs`` (2 harmonic, series) the rows ``Re X_l, Im X_l``.
+    basis : ndarray, shape (2 harmonic, n)
+        The same in double precision, transposed.
+    cos_fine, sin_fine : ndarray, shape (harmonic, n QUANTA)
+        ``cos l t``, ``sin l t`` on the fine grid ``t = 2 pi m / (n QUANTA)``.
+    even, odd : ndarray, shape (TAYLOR_ORDER // 2 + 1, harmonic), (TAYLOR_ORDER // 2 ..)
+        ``c_k = Re sum_l Z_l (i l)^k / k!``: ``c_even = even @ Re Z``, ``c_odd = odd @ Im Z``
+        (``Re[(a + i b) i^k] = a, -b, -a, b`` for ``k = 0, 1, 2, 3 (mod 4)``).
     outside : ndarray of int32, shape (n, n)
         ``outside[i]`` is -1 (all bits set) at the samples of another lobe than sample i's
         (farther than a quarter wave of the top harmonic), 0 on its own.
@@ -66,20 +69,19 @@ def _tables(harmonics: tuple, n: int):
     arg = np.outer(order, tau)
     basis = np.stack([np.cos(arg), -np.sin(arg)], axis=1).reshape(-1, n)
     basis_t = np.ascontiguousarray(basis.T, dtype=np.float32)  # (n, 2 harmonic)
-    fine = 2 * np.pi * np.arange(n * QUANTA) / (n * QUANTA)
-    phases = np.exp(1j * np.outer(fine, order))
+    fine = np.outer(order, 2 * np.pi * np.arange(n * QUANTA) / (n * QUANTA))
+    cos_fine, sin_fine = np.cos(fine), np.sin(fine)
     k = np.arange(TAYLOR_ORDER + 1)
     scale = order[None, :] ** k[:, None] / np.array([factorial(int(j)) for j in k])[:, None]
-    # Re[(a + i b) i^k] = a, -b, -a, b for k = 0, 1, 2, 3 (mod 4)
-    taylor = np.empty((k.size, 2 * order.size))
-    taylor[:, 0::2] = scale * np.array([1.0, 0.0, -1.0, 0.0])[k % 4, None]
-    taylor[:, 1::2] = scale * np.array([0.0, -1.0, 0.0, 1.0])[k % 4, None]
+    even = scale[0::2] * np.where(k[0::2] % 4 == 0, 1.0, -1.0)[:, None]
+    odd = scale[1::2] * np.where(k[1::2] % 4 == 1, -1.0, 1.0)[:, None]
     gap = SAMPLES_PER_HARMONIC // 4
     lag = np.arange(n)[:, None] - np.arange(n)[None, :]
     outside = np.where(np.abs((lag + n // 2) % n - n // 2) > gap, -1, 0).astype(np.int32)
-    for table in (basis_t, phases, taylor, outside):
+    tables = (basis_t, basis, cos_fine, sin_fine, even, odd, outside)
+    for table in tables:
         table.flags.writeable = False
-    return basis_t, phases, taylor, outside
+    return tables
 
 
 def _vertex(y_left, y_mid, y_right):
@@ -98,66 +100,98 @@ def _key_bits(n: int) -> int:
     return max(1, (n - 1).bit_length())
 
 
+def _margin(n: int) -> float:
+    """Relative slack of the lobe tests: a lobe of maximum M2 has a sample within h / 2 of its
+    top, at least M2 - DELTA max|x| (Bernstein), max|x| <= sampled / (1 - DELTA), and the
+    float32 sort keys are low by up to SAMPLE_ROUND_OFF + 2^(bits - 23)."""
+    return DELTA / (1 - DELTA) + SAMPLE_ROUND_OFF + 2.0 ** (_key_bits(n) - 22)
+
+
 def _locate(pairs32t, n, basis_t, outside):
-    """Top sample, its vertex offset, and the competing lobe's top sample, per series.
+    """The three largest lobes' top samples per series, and the top's vertex offset.
 
     ``pairs32t`` (2 harmonic, series) float32. The samples are kept time-major (time,
     series), where the reductions over time run along contiguous rows, and each sample's
-    float32 bits are turned into a sort key: the sign bit and the low 6 mantissa bits cleared
-    (``|x|`` to within 2^-17 relative), the sample index written into those 6 bits. One
-    integer ``max`` over time then gives the largest sample and where it is.
+    float32 bits are turned into a sort key: the sign bit and the low mantissa bits cleared
+    (``|x|`` to within 2^-17 relative for 48 samples), the sample index written into those
+    bits. One integer ``max`` over time then gives the largest sample and where it is; with
+    the top's lobe hidden, the competing lobe's; with that one's hidden too (only where it
+    comes within :func:`_margin` of the top), the third's.
 
-    Returns ``first, offset, sampled, second, runner_up`` (series,) each.
+    Returns
+    -------
+    index : ndarray of intp, shape (3, series)
+        Sample index of the top, second and third lobe's largest sample.
+    value : ndarray of float32, shape (3, series)
+        Their ``|x|`` (the third 0 where not looked for).
+    offset : ndarray of float32, shape (series,)
+        The top's parabola vertex, in sample spacings.
     """
     count = pairs32t.shape[1]
     index_bits = (1 << _key_bits(n)) - 1
     key_mask = np.int32(0x7FFFFFFF & ~index_bits)  # sign bit and index bits cleared
-    keys1, keys2 = np.empty(count, np.int32), np.empty(count, np.int32)
+    keys = np.zeros((3, count), np.int32)
     left, right = np.empty(count, np.float32), np.empty(count, np.float32)
+    close = 1 - _margin(n) - SAMPLE_ROUND_OFF
     # Chunks keep the (time, series) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
     size = n * min(chunk, count)
     buffer, masked = np.empty(size, np.float32), np.empty(size, np.int32)
-    rows = np.arange(n, dtype=np.int32)[:, None]
+    # The sample index of every entry, written out (a broadcast (n, 1) operand is buffered,
+    # twice as slow).
+    rows = np.repeat(np.arange(n, dtype=np.int32), min(chunk, count)).reshape(n, -1)
     for lo in range(0, count, chunk):
         width = min(chunk, count - lo)
+        part = slice(lo, lo + width)
         wave = buffer[: n * width].reshape(n, width)
-        np.matmul(basis_t, pairs32t[:, lo : lo + width], out=wave)
+        np.matmul(basis_t, pairs32t[:, part], out=wave)
         key = wave.view(np.int32)
         np.bitwise_and(key, key_mask, out=key)  # |x| to 2^-17, low bits free
-        np.bitwise_or(key, rows, out=key)  # ... holding the sample index
+        np.bitwise_or(key, rows[:, :width], out=key)  # ... holding the sample index
         k1 = key.max(axis=0)
         i1 = k1 & index_bits
         # Gathers by flat index (np.take on 1-D is several times cheaper than 2-D indexing).
         flat, column = wave.reshape(-1), np.arange(width)
-        left[lo : lo + width] = flat.take(((i1 - 1) % n) * width + column)
-        right[lo : lo + width] = flat.take(((i1 + 1) % n) * width + column)
+        left[part] = flat.take(((i1 - 1) % n) * width + column)
+        right[part] = flat.take(((i1 + 1) % n) * width + column)
         # The first lobe hidden (key 0) for the competing lobe: ``outside`` is symmetric,
         # so its rows i1 are the (time,) masks of the columns.
         other = masked[: n * width].reshape(n, width)
         np.bitwise_and(key, outside.take(i1, axis=0).T, out=other)
-        keys1[lo : lo + width], keys2[lo : lo + width] = k1, other.max(axis=0)
-    sampled = (keys1 & ~index_bits).view(np.float32)
-    offset = _vertex((left.view(np.int32) & ~index_bits).view(np.float32), sampled,
+        k2 = other.max(axis=0)
+        keys[0, part], keys[1, part] = k1, k2
+        near = np.flatnonzero((k2 & key_mask).view(np.float32)
+                              >= close * (k1 & key_mask).view(np.float32))
+        if near.size:  # a third lobe can win only where the second comes this close
+            third = other.take(near, axis=1)
+            third &= outside.take(k2.take(near) & index_bits, axis=0).T
+            keys[2, lo + near] = third.max(axis=0)
+    value = (keys & ~index_bits).view(np.float32)
+    offset = _vertex((left.view(np.int32) & ~index_bits).view(np.float32), value[0],
                      (right.view(np.int32) & ~index_bits).view(np.float32))
-    runner_up = (keys2 & ~index_bits).view(np.float32)
-    return (keys1 & index_bits).astype(np.intp), offset, sampled, \
-        (keys2 & index_bits).astype(np.intp), runner_up
+    return (keys & index_bits).astype(np.intp), value, offset
 
 
-def _polish(x, harmonics, n, phases, taylor, sample, offset):
-    """Exact ``max |x|`` of the lobe around ``sample`` (series,) of each series ``x``.
+def _polish(pairs, harmonics, n, tables, sample, offset):
+    """Exact ``max |x|`` of the lobe around ``sample`` (series,) of each series.
 
-    ``offset`` is the vertex in sample spacings. Returns (series,) values; the series the
-    local polynomial leaves in doubt get :func:`refine_from_samples`.
+    ``pairs`` (2 harmonic, series): rows ``Re X_l, Im X_l``. ``offset`` is the vertex in
+    sample spacings. Returns (series,) values; the series the local polynomial leaves in
+    doubt get :func:`refine_from_samples`.
     """
+    _, _, cos_fine, sin_fine, even, odd, _ = tables
     top = max(int(np.max(harmonics)), 1)
-    h = 2 * np.pi / n
     quanta = np.rint(offset * QUANTA).astype(np.intp)  # in [-QUANTA/2, QUANTA/2]
-    z = x * phases.take((sample * QUANTA + quanta) % (n * QUANTA), axis=0)
-    # (K + 1, series): p(e) = sum_k c_k e^k around t_q (a row-major product: numpy does a
-    # product with a transposed operand without BLAS, ~50 times slower)
-    c = (z.view(float) @ taylor.T).T
+    at = (sample * QUANTA + quanta) % (n * QUANTA)
+    cos_l, sin_l = cos_fine.take(at, axis=1), sin_fine.take(at, axis=1)  # (harmonic, series)
+    re, im = pairs[0::2], pairs[1::2]
+    # Z_l = X_l exp(i l t_q), and p(e) = sum_k c_k e^k around t_q: (K + 1, series)
+    z_re, z_im = re * cos_l, re * sin_l
+    z_re -= im * sin_l
+    z_im += im * cos_l
+    c = np.empty((TAYLOR_ORDER + 1, z_re.shape[1]))
+    np.matmul(even, z_re, out=c[0::2])
+    np.matmul(odd, z_im, out=c[1::2])
     with np.errstate(divide="ignore", invalid="ignore"):
         # p'(e) = c_1 + 2 c_2 e + 3 c_3 e^2 + ... = 0: the Newton step from e = 0, then one
         # fixed-point pass on the quadratic (Halley-like, error O(e^3) instead of O(e^2)).
@@ -168,7 +202,7 @@ def _polish(x, harmonics, n, phases, taylor, sample, offset):
     e[~np.isfinite(e)] = 0.0
     # p, p' and p''/2 at e by one Horner pass over the coefficients.
     p, d1, d2 = c[-1].copy(), np.zeros_like(e), np.zeros_like(e)
-    for k in range(c.shape[0] - 2, -1, -1):
+    for k in range(TAYLOR_ORDER - 1, -1, -1):
         d2 *= e
         d2 += d1
         d1 *= e
@@ -178,20 +212,26 @@ def _polish(x, harmonics, n, phases, taylor, sample, offset):
     with np.errstate(divide="ignore", invalid="ignore"):
         step = -0.5 * d1 / d2  # next Newton step
     flat = (d1 == 0) & (d2 == 0)  # constant waveform (harmonic 0 alone, or zero)
+    # |e| <= MODEL_RANGE / l_max is well inside the sample's bracket (+- h / 2 from t_q).
     done = flat | (
-        (top * np.abs(step) < STEP_TOL)
-        & (top * np.abs(e) <= MODEL_RANGE)
-        & (np.abs(quanta / QUANTA + e / h) <= 1.0)  # inside the bracket of the sample's neighbours
-        & (p * d2 < 0)  # a maximum of |x|
+        (np.abs(step) < STEP_TOL / top) & (np.abs(e) <= MODEL_RANGE / top) & (p * d2 < 0)
     )
     best = np.abs(np.where(flat, p, p + 0.5 * d1 * step))  # p - p'^2 / (2 p'')
     rest = np.flatnonzero(~done)
     if rest.size:
-        best[rest] = refine_from_samples(x[rest], harmonics, n, sample[rest], offset[rest])
+        best[rest] = refine_from_samples(pairs[:, rest], harmonics, n, sample[rest],
+                                         offset[rest])
     return best
 
 
-def _other_lobes(x, harmonics, n, tables, best, slack, refined):
+def _sample_values(pairs, sample, tables):
+    """``Re sum_l X_l exp(i l t)`` at sample ``sample`` (series,) of the grid, double precision."""
+    at = sample * QUANTA
+    return (pairs[0::2] * tables[2].take(at, axis=1)
+            - pairs[1::2] * tables[3].take(at, axis=1)).sum(axis=0)
+
+
+def _other_lobes(pairs, harmonics, n, tables, best, slack, refined):
     """``best`` (series,) raised to the maxima of the other lobes that can beat it.
 
     Lobe after lobe, in double precision: the largest sample outside the windows of the lobes
@@ -200,25 +240,23 @@ def _other_lobes(x, harmonics, n, tables, best, slack, refined):
     sample outside can (a pure harmonic l has 2 l equal lobes; rounding, not the sampling,
     then decides which is the top).
     """
-    phases, taylor = tables
-    wave = np.abs((x @ phases[::QUANTA].T).real)  # (series, time)
+    wave = np.abs(pairs.T @ tables[1])  # (series, time)
     gap = SAMPLES_PER_HARMONIC // 4
     lag = np.arange(-gap, gap + 1)
     hidden = np.zeros(wave.shape, dtype=bool)
-    rows = np.arange(x.shape[0])[:, None]
-    live = np.arange(x.shape[0])
+    live = np.arange(wave.shape[0])
     for _ in range(n):
         for centre in refined:  # hide the lobes refined so far (series of ``live``)
             hidden[live[:, None], (centre[:, None] + lag) % n] = True
         masked = np.where(hidden[live], 0.0, wave[live])
         top = np.argmax(masked, axis=1)
-        can = np.flatnonzero(masked[rows[: live.size, 0], top] + slack[live] >= best[live])
+        can = np.flatnonzero(masked[np.arange(live.size), top] + slack[live] >= best[live])
         if can.size == 0:
             break
         live, top = live[can], top[can]
         y = wave[live[:, None], (top[:, None] + np.arange(-1, 2)) % n]
         best[live] = np.maximum(best[live], _polish(
-            x[live], harmonics, n, phases, taylor, top, _vertex(y[:, 0], y[:, 1], y[:, 2])))
+            pairs[:, live], harmonics, n, tables, top, _vertex(y[:, 0], y[:, 1], y[:, 2])))
         refined = [top]
     return best
 
@@ -239,24 +277,28 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
         top. See the module notes for the method.
     """
     harmonics = np.asarray(harmonics)
-    x = np.moveaxis(np.asarray(amplitudes, dtype=complex), axis, -1)
-    shape = x.shape[:-1]
-    x = np.ascontiguousarray(x.reshape(-1, x.shape[-1]))
-    if x.shape[0] == 0 or harmonics.size == 0:
+    a = np.moveaxis(np.asarray(amplitudes, dtype=complex), axis, 0)  # (harmonic, ...)
+    shape = a.shape[1:]
+    if a.size == 0 or harmonics.size == 0:
         return np.zeros(shape)
+    split = np.empty((harmonics.size, 2) + shape)
+    split[:, 0], split[:, 1] = a.real, a.imag
+    pairs = split.reshape(2 * harmonics.size, -1)  # (2 harmonic, series): Re X_l, Im X_l
     n = SAMPLES_PER_HARMONIC * max(int(np.max(harmonics)), 1)
-    basis_t, phases, taylor, outside = _tables(tuple(int(h) for h in harmonics), n)
-    pairs32t = x.view(float).T.astype(np.float32, order="C")  # (2 harmonic, series)
-    first, offset, sampled, second, runner_up = _locate(pairs32t, n, basis_t, outside)
-    best = _polish(x, harmonics, n, phases, taylor, first, offset)
-    # The competing lobe needs refining only where it could win: a lobe of maximum M2 has a
-    # sample within h / 2 of its top, at least M2 - DELTA max|x| (Bernstein), and
-    # max|x| <= sampled / (1 - DELTA).
-    margin = DELTA / (1 - DELTA) + SAMPLE_ROUND_OFF + 2.0 ** (_key_bits(n) - 22)
-    need = np.flatnonzero(runner_up + margin * sampled >= best)
+    tables = _tables(tuple(int(h) for h in harmonics), n)
+    index, value, offset = _locate(pairs.astype(np.float32), n, tables[0], tables[-1])
+    best = _polish(pairs, harmonics, n, tables, index[0], offset)
+    # The other lobes need refining only where they could win (see _margin).
+    slack = _margin(n) * value[0]
+    need = np.flatnonzero(value[1] + slack >= best)
     if need.size:
-        best[need] = _other_lobes(x[need], harmonics, n, (phases, taylor), best[need],
-                                  margin * sampled[need], [first[need]])
+        sub, at = pairs[:, need], index[1, need]
+        y = np.abs([_sample_values(sub, (at + j) % n, tables) for j in (-1, 0, 1)])
+        best[need] = np.maximum(best[need], _polish(sub, harmonics, n, tables, at, _vertex(*y)))
+        more = need[value[2, need] + slack[need] >= best[need]]
+        if more.size:  # a third lobe, and perhaps more (a pure harmonic l has 2 l)
+            best[more] = _other_lobes(pairs[:, more], harmonics, n, tables, best[more],
+                                      slack[more], [index[0, more], index[1, more]])
     return best.reshape(shape)
 
 
@@ -309,15 +351,16 @@ def _newton(re_x, im_x, harmonics, t0, h):
     return np.abs(_waves(re_x, im_x, harmonics, t, derivatives=False))
 
 
-def refine_from_samples(x, harmonics, n, sample, offset):
+def refine_from_samples(pairs, harmonics, n, sample, offset):
     """``max |x|`` near sample ``sample`` of ``n`` a period (series,), in double precision.
 
-    One Newton step from the vertex ``t0 + offset h``, then at ``t`` with next step
-    ``s = -x'/x''`` the stationary value ``x - x'^2 / (2 x'')`` where ``l_max |s| <
-    STEP_TOL``; the other series get Newton steps from the sample until converged
-    (:func:`_newton`), clipped to one spacing. Never below the (double precision) sample value.
+    ``pairs`` (2 harmonic, series): rows ``Re X_l, Im X_l``. One Newton step from the vertex
+    ``t0 + offset h``, then at ``t`` with next step ``s = -x'/x''`` the stationary value
+    ``x - x'^2 / (2 x'')`` where ``l_max |s| < STEP_TOL``; the other series get Newton steps
+    from the sample until converged (:func:`_newton`), clipped to one spacing. Never below
+    the (double precision) sample value.
     """
-    re_x, im_x = np.ascontiguousarray(x.real.T), np.ascontiguousarray(x.imag.T)
+    re_x, im_x = np.ascontiguousarray(pairs[0::2]), np.ascontiguousarray(pairs[1::2])
     h = 2 * np.pi / n
     t0 = h * sample
     t = t0 + h * offset
