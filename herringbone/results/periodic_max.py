@@ -100,14 +100,25 @@ def _key_bits(n: int) -> int:
     return max(1, (n - 1).bit_length())
 
 
-def _margin(n: int) -> float:
-    """Relative slack of the lobe tests: a lobe of maximum M2 has a sample within h / 2 of its
-    top, at least M2 - DELTA max|x| (Bernstein), max|x| <= sampled / (1 - DELTA), and the
-    float32 sort keys are low by up to SAMPLE_ROUND_OFF + 2^(bits - 23)."""
-    return DELTA / (1 - DELTA) + SAMPLE_ROUND_OFF + 2.0 ** (_key_bits(n) - 22)
+def _curvature_slack(pairs, harmonics, n):
+    """How far a lobe's top can exceed its nearest sample, (series,): ``h^2 / 8 max|x''|``.
+
+    The nearest sample is within ``h / 2`` of the top, where ``x' = 0``, and
+    ``|x''| <= sum_l l^2 |X_l|`` (a static part, l = 0, adds nothing). Much tighter than
+    ``DELTA max|x|`` where a static load or a low harmonic dominates.
+    """
+    h = 2 * np.pi / n
+    size = np.hypot(pairs[0::2], pairs[1::2])  # (harmonic, series)
+    return (h * h / 8) * (np.asarray(harmonics, dtype=float) ** 2 @ size)
 
 
-def _locate(pairs32t, n, basis_t, outside):
+def _round_off(n: int) -> float:
+    """Relative error of the float32 sort keys (6 products of float32 round-off, ~1e-6,
+    and the cleared index bits, 2^(bits - 23))."""
+    return SAMPLE_ROUND_OFF + 2.0 ** (_key_bits(n) - 22)
+
+
+def _locate(pairs32t, n, basis_t, outside, slack):
     """The three largest lobes' top samples per series, and the top's vertex offset.
 
     ``pairs32t`` (2 harmonic, series) float32. The samples are kept time-major (time,
@@ -116,7 +127,7 @@ def _locate(pairs32t, n, basis_t, outside):
     (``|x|`` to within 2^-17 relative for 48 samples), the sample index written into those
     bits. One integer ``max`` over time then gives the largest sample and where it is; with
     the top's lobe hidden, the competing lobe's; with that one's hidden too (only where it
-    comes within :func:`_margin` of the top), the third's.
+    comes within ``slack`` (series,) of the top), the third's.
 
     Returns
     -------
@@ -132,7 +143,7 @@ def _locate(pairs32t, n, basis_t, outside):
     key_mask = np.int32(0x7FFFFFFF & ~index_bits)  # sign bit and index bits cleared
     keys = np.zeros((3, count), np.int32)
     left, right = np.empty(count, np.float32), np.empty(count, np.float32)
-    close = 1 - _margin(n) - SAMPLE_ROUND_OFF
+    close = np.float32(1 - 2 * _round_off(n))
     # Chunks keep the (time, series) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
     size = n * min(chunk, count)
@@ -160,7 +171,7 @@ def _locate(pairs32t, n, basis_t, outside):
         np.bitwise_and(key, outside.take(i1, axis=0).T, out=other)
         k2 = other.max(axis=0)
         keys[0, part], keys[1, part] = k1, k2
-        near = np.flatnonzero((k2 & key_mask).view(np.float32)
+        near = np.flatnonzero((k2 & key_mask).view(np.float32) + slack[part]
                               >= close * (k1 & key_mask).view(np.float32))
         if near.size:  # a third lobe can win only where the second comes this close
             third = other.take(near, axis=1)
@@ -235,10 +246,11 @@ def _other_lobes(pairs, harmonics, n, tables, best, slack, refined):
     """``best`` (series,) raised to the maxima of the other lobes that can beat it.
 
     Lobe after lobe, in double precision: the largest sample outside the windows of the lobes
-    refined so far (``refined``, a list of (series,) sample indices) is refined where it
-    comes within ``slack`` (the sampling error bound, (series,)) of ``best``, until no
-    sample outside can (a pure harmonic l has 2 l equal lobes; rounding, not the sampling,
-    then decides which is the top).
+    looked at so far (``refined``, a list of (series,) sample indices) is refined where it
+    comes within ``slack`` (the sampling error bound, (series,)) of ``best`` and is a local
+    maximum of the samples (not the flank of a lobe already refined), until no sample outside
+    can win (a pure harmonic l has 2 l equal lobes; rounding, not the sampling, then decides
+    which is the top).
     """
     wave = np.abs(pairs.T @ tables[1])  # (series, time)
     gap = SAMPLES_PER_HARMONIC // 4
@@ -255,10 +267,37 @@ def _other_lobes(pairs, harmonics, n, tables, best, slack, refined):
             break
         live, top = live[can], top[can]
         y = wave[live[:, None], (top[:, None] + np.arange(-1, 2)) % n]
-        best[live] = np.maximum(best[live], _polish(
-            pairs[:, live], harmonics, n, tables, top, _vertex(y[:, 0], y[:, 1], y[:, 2])))
+        peak = np.flatnonzero((y[:, 1] >= y[:, 0]) & (y[:, 1] >= y[:, 2]))  # not a flank
+        best[live[peak]] = np.maximum(best[live[peak]], _polish(
+            pairs[:, live[peak]], harmonics, n, tables, top[peak], _vertex(*y[peak].T)))
         refined = [top]
     return best
+
+
+def _static_shift(pairs, harmonics):
+    """Take out a static part that keeps the waveform's sign; returns what to add back.
+
+    Where ``|X_0| >= C = sum_{l > 0} |X_l|`` the waveform never changes sign ``s``, and
+    ``max |x| = |X_0| - C + max |C + s d(t)|`` with ``d`` the fluctuating part: ``pairs``
+    (changed in place) then holds ``C`` and ``s X_l``, whose samples float32 resolves (a
+    static load far above the fluctuation would leave its lobes below float32's
+    resolution). Returns the (series,) shift ``|X_0| - C`` (0 elsewhere), or None without
+    a harmonic 0.
+    """
+    zero = np.flatnonzero(np.asarray(harmonics) == 0)
+    if zero.size != 1:
+        return None
+    j = int(zero[0])
+    mean = pairs[2 * j].copy()
+    live = np.asarray(harmonics) != 0
+    swing = np.hypot(pairs[0::2][live], pairs[1::2][live]).sum(axis=0)
+    fixed = np.abs(mean) >= swing
+    sign = np.where(mean < 0, -1.0, 1.0)
+    pairs[2 * j] = np.where(fixed, swing, mean)
+    pairs[2 * j + 1] = 0.0
+    flip = np.repeat(live, 2)
+    pairs[flip] *= np.where(fixed, sign, 1.0)
+    return np.where(fixed, np.abs(mean) - swing, 0.0)
 
 
 def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int = -2):
@@ -286,19 +325,27 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     pairs = split.reshape(2 * harmonics.size, -1)  # (2 harmonic, series): Re X_l, Im X_l
     n = SAMPLES_PER_HARMONIC * max(int(np.max(harmonics)), 1)
     tables = _tables(tuple(int(h) for h in harmonics), n)
-    index, value, offset = _locate(pairs.astype(np.float32), n, tables[0], tables[-1])
+    shift = _static_shift(pairs, harmonics)
+    # A lobe outside the refined ones can win only if its largest sample comes within
+    # ``slack`` of the best maximum so far (see _curvature_slack and _round_off).
+    curvature = _curvature_slack(pairs, harmonics, n)
+    index, value, offset = _locate(pairs.astype(np.float32), n, tables[0], tables[-1],
+                                   curvature.astype(np.float32))
     best = _polish(pairs, harmonics, n, tables, index[0], offset)
-    # The other lobes need refining only where they could win (see _margin).
-    slack = _margin(n) * value[0]
+    slack = curvature + _round_off(n) * value[0]
     need = np.flatnonzero(value[1] + slack >= best)
     if need.size:
         sub, at = pairs[:, need], index[1, need]
         y = np.abs([_sample_values(sub, (at + j) % n, tables) for j in (-1, 0, 1)])
-        best[need] = np.maximum(best[need], _polish(sub, harmonics, n, tables, at, _vertex(*y)))
+        peak = np.flatnonzero((y[1] >= y[0]) & (y[1] >= y[2]))  # not a flank of the top's
+        best[need[peak]] = np.maximum(best[need[peak]], _polish(
+            sub[:, peak], harmonics, n, tables, at[peak], _vertex(*y[:, peak])))
         more = need[value[2, need] + slack[need] >= best[need]]
         if more.size:  # a third lobe, and perhaps more (a pure harmonic l has 2 l)
             best[more] = _other_lobes(pairs[:, more], harmonics, n, tables, best[more],
                                       slack[more], [index[0, more], index[1, more]])
+    if shift is not None:
+        best += shift
     return best.reshape(shape)
 
 
@@ -332,21 +379,22 @@ def _waves(re_x: np.ndarray, im_x: np.ndarray, harmonics: np.ndarray, tau: np.nd
 def _newton(re_x, im_x, harmonics, t0, h):
     """Refine ``t0`` (series,) to the nearby maximum of ``|x|`` (within ``h``); returns ``|x|``.
 
-    Newton steps on ``x' = 0``, clipped to ``t0 +- h``, until ``l_max |step| < 1e-9`` (a few
-    steps; a degenerate top with ``x'' = 0``, e.g. ``9 cos t - cos 3t`` at 0, converges only
-    linearly, by 2/3 a step, so up to :data:`NEWTON_STEPS`).
+    Newton steps on ``x' = 0``, clipped to ``t0 +- h``, each series until it moves less than
+    ``1e-9 / l_max`` (a few steps; a degenerate top with ``x'' = 0``, e.g. ``9 cos t - cos 3t``
+    at 0, converges only linearly, by 2/3 a step, so up to :data:`NEWTON_STEPS`).
     """
     t = t0.copy()
     lo, hi = t0 - h, t0 + h
     top = max(int(np.max(harmonics)), 1)
+    live = np.arange(t.size)
     for _ in range(NEWTON_STEPS):
-        _, dx, ddx = _waves(re_x, im_x, harmonics, t)
+        _, dx, ddx = _waves(re_x[:, live], im_x[:, live], harmonics, t[live])
         ddx[ddx == 0] = 1.0  # flat: no step (dx is zero there too, or the clip bounds it)
-        step = dx / ddx
-        t -= step
-        np.minimum(t, hi, out=t)
-        np.maximum(t, lo, out=t)
-        if top * np.max(np.abs(step), initial=0.0) < 1e-9:
+        new = np.clip(t[live] - dx / ddx, lo[live], hi[live])
+        moved = np.abs(new - t[live])
+        t[live] = new
+        live = live[top * moved >= 1e-9]  # a series held at the bracket's end stops too
+        if live.size == 0:
             break
     return np.abs(_waves(re_x, im_x, harmonics, t, derivatives=False))
 

@@ -163,3 +163,20 @@ def test_many_harmonics_widen_the_sample_index_bits():
     got, previous = _both(x, harmonics)
     np.testing.assert_allclose(got, previous, rtol=RTOL, atol=0)
     np.testing.assert_allclose(got, _reference(x, harmonics), rtol=RTOL, atol=0)
+
+
+def test_a_dominant_static_part_keeps_the_fluctuation_exact():
+    """Element peak loads: a static load far above the fluctuation (1e6 : 1, either sign)
+    is taken out before the float32 pass, so the fluctuating part of the peak stays exact
+    (to ~1e-16 of the static load, absolute), and mixed cases (3 : 1) stay exact too."""
+    rng = np.random.default_rng(4)
+    harmonics = np.array([0, 1, 2, 3])
+    for static in (3.0, -3.0, 1e6, -1e6):
+        x = rng.normal(size=(1500, 4)) + 1j * rng.normal(size=(1500, 4))
+        x[:, 0] = static * rng.uniform(0.5, 1.5, 1500)
+        got, previous = _both(x, harmonics)
+        want = _reference(x, harmonics)
+        np.testing.assert_allclose(got, want, rtol=RTOL, atol=0)
+        mean = np.abs(x[:, 0].real)
+        np.testing.assert_allclose(got - mean, want - mean, rtol=0,
+                                   atol=1e-14 * np.abs(static) + 1e-12)
