@@ -24,6 +24,7 @@ import numpy as np
 
 from herringbone.analysis.contact import ContactError, solve_contact
 from herringbone.analysis.ntv.operator import rigid_modes, static_torque
+from herringbone.config.arrangement import sun_and_ring_float
 from herringbone.config.errors import Errors
 from herringbone.config.schema import GearSet
 from herringbone.errors import ConfigError
@@ -72,7 +73,7 @@ def _mechanism_error(gear_set: GearSet, count: int) -> ConfigError:
     if not getattr(getattr(gear_set, fixed).support, "torsional", 0):
         return ConfigError(f"{fixed}.support.torsional",
                            f"{cannot} (the fixed member {fixed!r} needs a torsional support)")
-    if gear_set.sun.support.radial == 0 and gear_set.ring.support.radial == 0:
+    if sun_and_ring_float(gear_set):
         # The sun and the ring translating together, the planets turning on their pins,
         # strain no mesh: a mechanism (two motions in the plane).
         return ConfigError("ring.support.radial",

@@ -72,10 +72,27 @@ def arrangement_notes(gear_set: GearSet) -> list[str]:
     out = output_member(gear_set)
     free_in = not torsional_hold(gear_set, op.input_member)[0]
     free_out = not torsional_hold(gear_set, out)[0]
+    notes = []
     if free_in and free_out:
-        return [
+        notes.append(
             f"{gear_set.name}: the output member ({out}) has no torsional load "
             f"({out}.support.torsional = 0), so the gear train has a rigid-body mode; it is kept "
             "out of modal sums (give the output a torsional load to remove it)"
-        ]
-    return []
+        )
+    if sun_and_ring_float(gear_set):
+        notes.append(
+            f"{gear_set.name}: the sun and the ring both float radially (sun.support.radial = "
+            "ring.support.radial = 0): translating together while the planets turn on their "
+            "pins strains no mesh, two more rigid-body modes (a mechanism that cannot carry "
+            "torque statically); give one of them a radial support"
+        )
+    return notes
+
+
+def sun_and_ring_float(gear_set: GearSet) -> bool:
+    """Whether neither the sun nor the ring has a radial support (an elastic ring: its rim
+    supports' radial stiffness, which defaults to ``ring.support.radial``)."""
+    ring_radial = gear_set.ring.support.radial
+    if gear_set.ring.model == "elastic" and gear_set.ring.elastic.supports.radial is not None:
+        ring_radial = gear_set.ring.elastic.supports.radial
+    return gear_set.sun.support.radial == 0 and ring_radial == 0

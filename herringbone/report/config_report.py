@@ -99,9 +99,11 @@ def _response(report: Report, out: Path, ctx: _Context, options: ReportOptions) 
     kd = result.dataset["dynamic_factor"]
     if np.isfinite(kd.values).any():
         i, j = np.unravel_index(int(np.nanargmax(kd.values)), kd.shape)
+        edge = (" (at the end of the sweep: the peak may lie beyond it)"
+                if f.size > 1 and i in (0, f.size - 1) else "")
         report.key("Peak dynamic factor K_D (LTI)",
                    f"{float(kd.values[i, j]):.3f} at {kd['mesh'].values[j]!s}, "
-                   f"f_m = {f[i]:.0f} Hz")
+                   f"f_m = {f[i]:.0f} Hz{edge}")
     if "element_force" in result.dataset:
         write_text_atomic(out / "element_forces.csv", result.element_forces_csv())
         element_loads_table(report, element_force_rows(result.dataset))

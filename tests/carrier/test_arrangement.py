@@ -50,6 +50,23 @@ def test_loaded_output_has_no_note():
     assert arrangement_notes(gear_set) == []
 
 
+def test_floating_sun_and_ring_note_matches_the_rigid_modes():
+    """Sun and ring both radially free: the note says two more rigid-body modes, and the model
+    has them (three with the free output's rotation; two with a loaded output)."""
+    from herringbone.analysis.ntv.operator import rigid_modes
+
+    for torsional, count in ((0.0, 3), (1e7, 2)):
+        gear_set = variant({"sun": {"support": {"radial": 0}},
+                            "ring": {"support": {"radial": 0, "torsional": torsional}}})
+        notes = [n for n in arrangement_notes(gear_set) if "float radially" in n]
+        assert len(notes) == 1 and "two more rigid-body modes" in notes[0]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ArrangementNote)
+            assert rigid_modes(build_model(gear_set)).shape[1] == count
+    held = variant({"sun": {"support": {"radial": 0}}})
+    assert not [n for n in arrangement_notes(held) if "float radially" in n]
+
+
 def test_cli_star_with_free_carrier_one_line(tmp_path, capsys):
     path = tmp_path / "free.toml"
     path.write_text('extends = "example:sondkar2012"\n[carrier.support]\ntorsional = 0\n')

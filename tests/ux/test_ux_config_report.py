@@ -82,3 +82,20 @@ def test_a_write_killed_midway_keeps_the_previous_page(tmp_path, monkeypatch):
         report.write(page)
     assert page.read_text() == "previous page"
     assert [p.name for p in tmp_path.iterdir()] == ["report.html"]  # no temporary left
+
+
+@pytest.mark.parametrize("sweep", ["500:700:3", "1000:10000:19"])
+def test_peak_dynamic_factor_at_the_sweep_end_says_so(tmp_path, sweep):
+    """The summary's peak K_D says when it sits on the first or last sweep point (the true
+    peak may lie outside the sweep), and only then."""
+    import numpy as np
+    import xarray as xr
+
+    out = tmp_path / "rep"
+    assert main(["report", "example:sondkar2012", "--out", str(out), "--section", "response",
+                 "--mesh-freq", sweep, "--speed-rpm", "0:5000:3"]) == 0
+    with xr.open_dataset(out / "response.nc") as ds:
+        kd = ds["dynamic_factor"].values
+    row = np.unravel_index(int(np.nanargmax(kd)), kd.shape)[0]
+    at_edge = row in (0, kd.shape[0] - 1)
+    assert ("end of the sweep" in (out / "report.html").read_text()) == at_edge
