@@ -1,0 +1,46 @@
+"""Bad inputs of error-response that used to run (or hang) instead of stopping in one line."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from herringbone.analysis.error_response import _stiffness_kappa, error_response
+from herringbone.errors import ConfigError
+from herringbone.model.assembly import build_model
+from tests.conftest import variant
+
+KBAR_SP = 564.75  # N/um, the bundled set's sun-planet mean stiffness
+
+
+def _with_stiffness(amplitude_n_per_um: float, harmonic: int = 1):
+    return variant({
+        "excitation": {"load_cases": [], "sun_planet": {"stiffness": [
+            {"harmonic": harmonic, "amplitude": f"{amplitude_n_per_um!r} N/um", "phase": 0.3}]}},
+        "errors": {"planets": [{"planet": 1, "runout": "20 um"}]},
+    })
+
+
+@settings(max_examples=8, deadline=None)
+@given(ratio=st.floats(1.0, 5.0), harmonic=st.integers(1, 3))
+def test_a_stiffness_harmonic_above_the_mean_is_refused(ratio, harmonic):
+    """k(t) = kbar + khat cos(...) < 0 somewhere: the contact force k(t) max(p, 0) would be
+    negative (and the ntv solve ran for minutes); one line naming the stiffness table."""
+    model = build_model(_with_stiffness(ratio * KBAR_SP * 1.001, harmonic))  # grid: 5e-6
+    with pytest.raises(ConfigError) as err:
+        _stiffness_kappa(model, None, 667.0)
+    assert err.value.field == "excitation.sun_planet.stiffness"
+    assert "must stay > 0" in str(err.value)
+
+
+def test_a_stiffness_harmonic_below_the_mean_is_kept():
+    kappa = _stiffness_kappa(build_model(_with_stiffness(0.95 * KBAR_SP)), None, 667.0)
+    assert set(kappa) == {1, -1}
+
+
+@pytest.mark.parametrize("mesh_model", ["ltv", "ntv"])
+def test_error_response_refuses_a_negative_stiffness(mesh_model):
+    with pytest.raises(ConfigError, match="excitation.sun_planet.stiffness"):
+        error_response(_with_stiffness(2 * KBAR_SP), [1000.0], mesh_model=mesh_model,
+                       torque=667.0)
