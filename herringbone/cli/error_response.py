@@ -68,6 +68,8 @@ def error_response_command(
         raise ConfigError("--mesh-freq", f"{freqs.max():g} Hz is above the limit "
                           f"{MAX_MESH_FREQUENCY_HZ:g} Hz")
     torque_nm = flag_value(torque, "torque", "--torque")
+    if torque_nm is not None and not torque_nm > 0:
+        raise ConfigError("--torque", f"the input torque must be > 0 N m, got {torque!r}")
     if mesh_model not in ("lti", "ltv", "ntv"):
         raise ConfigError("--mesh-model", f"expected lti, ltv or ntv, got {mesh_model!r}")
     if not 1 <= harmonics <= 32:

@@ -44,3 +44,13 @@ def test_error_response_refuses_a_negative_stiffness(mesh_model):
     with pytest.raises(ConfigError, match="excitation.sun_planet.stiffness"):
         error_response(_with_stiffness(2 * KBAR_SP), [1000.0], mesh_model=mesh_model,
                        torque=667.0)
+
+
+@pytest.mark.parametrize("torque", ["0", "-667", "-2 kN*m"])
+def test_a_non_positive_torque_names_the_flag(torque, capsys):
+    from herringbone.cli import main
+
+    assert main(["error-response", "example:sondkar2012_runout", "--mesh-model", "ntv",
+                 "--torque", torque]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("error: --torque:") and "> 0" in err[-1]
