@@ -3,22 +3,28 @@
 Used for every dynamic force and deflection amplitude of a sweep (tens of thousands of series
 of a few harmonics each), so it is written as a few whole-array passes:
 
-1. Locate: sample each waveform at ``16 l_max`` points a period in single precision (one real
-   matrix product per chunk, ``abs``, ``argmax``); the largest sample and its two neighbours
-   give a parabola's vertex. The largest sample outside the top's lobe is the competing lobe.
-2. Refine in double precision from that bracket: rotate the coefficients to the vertex,
-   rounded to a tabulated phase (``exp(i l t)`` on a grid ``QUANTA`` times finer than the
-   samples, so no ``cos`` / ``sin`` at run time), ``Z_l = X_l exp(i l t_q)``. Near ``t_q`` the
-   waveform is its Taylor polynomial ``p(e) = sum_k c_k e^k`` with ``c_k = Re sum_l Z_l
-   (i l)^k / k!`` (one small product), exact to ``(l_max |e|)^(K+1) / (K+1)! sum_l |X_l|``.
+1. Locate (:func:`_locate`): sample each waveform at ``16 l_max`` points a period in single
+   precision, time-major (one real matrix product per chunk), each sample's bits cut to an
+   integer sort key holding the sample index, so one ``max`` over time gives the top sample
+   and where it is; the top's lobe masked, the competing lobe's. The top sample and its two
+   neighbours give a parabola's vertex.
+2. Refine in double precision from that bracket (:func:`_polish`): rotate the coefficients
+   to the vertex, rounded to a tabulated phase (``cos``, ``sin`` on a grid ``QUANTA`` times
+   finer than the samples, so none at run time), ``Z_l = X_l exp(i l t_q)``. Near ``t_q``
+   the waveform is its Taylor polynomial ``p(e) = sum_k c_k e^k`` with ``c_k = Re sum_l Z_l
+   (i l)^k / k!`` (two small products), exact to ``(l_max |e|)^(K+1) / (K+1)! sum_l |X_l|``.
    A Halley-like step on ``p'(e) = 0`` from ``e = 0`` (the root of p's quadratic Taylor
    model), then the stationary value ``p - p'^2 / (2 p'')`` at that point, exact to
    ``O(p''' s^3)`` with ``s = -p'/p''`` the next Newton step.
+3. Other lobes: refined, lobe after lobe, wherever their largest sample comes within the
+   sampling error ``h^2/8 sum_l l^2 |X_l|`` (and float32 round-off) of the best maximum so
+   far (:func:`_curvature_slack`); a static part that keeps the waveform's sign is taken out
+   first (:func:`_static_shift`).
 
-A series whose refinement leaves doubt (next step not tiny, outside the model's range or the
-sample bracket, not a maximum of ``|x|``) is refined by damped Newton steps on the waveform
-itself from the sample (:func:`refine_from_samples`), and never falls below its sample. The
-competing lobe is refined only where a Bernstein bound on the sampling error lets it win.
+A series whose refinement leaves doubt (next step not tiny, outside the model's range, not a
+maximum of ``|x|``) is refined by Newton steps on the waveform itself from the sample
+(:func:`refine_from_samples`), and never falls below its sample. Not seen: a second maximum
+hidden within a quarter wave of the top harmonic from a refined lobe's top sample.
 """
 
 from __future__ import annotations
@@ -108,8 +114,14 @@ def _curvature_slack(pairs, harmonics, n):
     ``DELTA max|x|`` where a static load or a low harmonic dominates.
     """
     h = 2 * np.pi / n
-    size = np.hypot(pairs[0::2], pairs[1::2])  # (harmonic, series)
-    return (h * h / 8) * (np.asarray(harmonics, dtype=float) ** 2 @ size)
+    return (h * h / 8) * (np.asarray(harmonics, dtype=float) ** 2 @ _sizes(pairs))
+
+
+def _sizes(pairs):
+    """``|X_l|`` (harmonic, series) of the (Re, Im) rows (``np.hypot`` is three times slower)."""
+    size = pairs[0::2] * pairs[0::2]
+    size += pairs[1::2] * pairs[1::2]
+    return np.sqrt(size, out=size)
 
 
 def _round_off(n: int) -> float:
@@ -290,7 +302,7 @@ def _static_shift(pairs, harmonics):
     j = int(zero[0])
     mean = pairs[2 * j].copy()
     live = np.asarray(harmonics) != 0
-    swing = np.hypot(pairs[0::2][live], pairs[1::2][live]).sum(axis=0)
+    swing = _sizes(pairs)[live].sum(axis=0)
     fixed = np.abs(mean) >= swing
     sign = np.where(mean < 0, -1.0, 1.0)
     pairs[2 * j] = np.where(fixed, swing, mean)
@@ -312,8 +324,8 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     -------
     ndarray
         ``amplitudes`` with ``axis`` reduced: the true maximum to round-off (checked against
-        dense sampling), unless a third lobe comes within the sampling error (~2 %) of the
-        top. See the module notes for the method.
+        dense sampling polished from every nearly-top lobe). See the module notes for the
+        method.
     """
     harmonics = np.asarray(harmonics)
     a = np.moveaxis(np.asarray(amplitudes, dtype=complex), axis, 0)  # (harmonic, ...)
