@@ -50,6 +50,7 @@ EIG_RTOL = 1e-9  # accepted second-order eigenvalue term, relative to the freque
 #                   third-order rest is about VEC_TOL times smaller)
 VEC_TOL = 1e-4  # accepted first-order vector correction (the result is then ~VEC_TOL^2)
 MAX_ITER = 8
+ORTHO_TOL = 1e-13  # accepted departure from orthonormality (relative round-off of B)
 
 
 def _swap(a: np.ndarray) -> np.ndarray:
@@ -144,17 +145,20 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     That is ``sqrt 2 ab`` orthogonal. Newton-Schulz steps ``ab (3/2 - ab^T ab)`` (products
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
-    eye = np.eye(ab.shape[-1])
+    m = ab.shape[-1] // 2
+    norm = np.sqrt(np.sum(ab[..., :m] ** 2 + ab[..., m:] ** 2, axis=-2))  # |x_k|, (..., m)
+    ab = ab / np.concatenate([norm, norm], axis=-1)[..., None, :]
+    eye = np.eye(2 * m)
     gram = _swap(ab) @ ab
     err = np.abs(2.0 * gram - eye).max()
     if err > 1e-2:
         return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
-    while True:
+    while err > ORTHO_TOL:
         ab = ab @ (1.5 * eye - gram)
-        err = err * err
-        if err < 1e-15:
-            return ab
-        gram = _swap(ab) @ ab
+        err = err * err  # the step leaves about 3/4 err^2
+        if err > ORTHO_TOL:
+            gram = _swap(ab) @ ab
+    return ab
 
 
 def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
@@ -223,6 +227,16 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
             return -(mu + second), _complex(ab)
         ab = _orthonormal(ab)
     return None
+
+
+def _extrapolation(known: np.ndarray, at: float) -> np.ndarray:
+    """Lagrange weights (k,) of the values at the speeds ``known`` (k <= 3) for speed ``at``."""
+    c = np.ones(known.size)
+    for i in range(known.size):
+        for j in range(known.size):
+            if j != i:
+                c[i] *= (at - known[j]) / (known[i] - known[j])
+    return c
 
 
 def _slopes(basis: ModalBasis, index: int, w, omega, y) -> np.ndarray:
@@ -294,11 +308,9 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
     tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
     tick()
     for s in range(1, steps):
-        pred, f_pred = rest[s - 1], omega[s - 1] / (2 * np.pi)
-        if s >= 2:
-            rho = (speeds[s] - speeds[s - 1]) / (speeds[s - 1] - speeds[s - 2])
-            pred = pred + rho * (rest[s - 1] - rest[s - 2])
-            f_pred = f_pred + rho * (omega[s - 1] - omega[s - 2]) / (2 * np.pi)
+        c = _extrapolation(speeds[max(s - 3, 0):s], speeds[s])
+        pred = np.tensordot(c, rest[s - c.size:s], axes=1)
+        f_pred = np.tensordot(c, omega[s - c.size:s], axes=1) / (2 * np.pi)
         ab = _orthonormal(_real(st.to_x(pred, st.frame(s))))
         done = _refine(st, s, speeds[s], ab, rest[s - 1], f_pred)
         if done is None:  # no convergence: full solves, assigned as the tracker does
