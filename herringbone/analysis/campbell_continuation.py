@@ -67,6 +67,13 @@ def _complex(ab: np.ndarray) -> np.ndarray:
     return ab[..., :m] + 1j * ab[..., m:]
 
 
+def _normalise(ab: np.ndarray) -> np.ndarray:
+    """Columns of ``x`` to unit length, ``ab = [Re x, Im x]`` (..., rows, 2 k)."""
+    m = ab.shape[-1] // 2
+    norm = np.sqrt(np.sum(ab[..., :m] ** 2 + ab[..., m:] ** 2, axis=-2))  # |x_k|, (..., k)
+    return ab / np.concatenate([norm, norm], axis=-1)[..., None, :]
+
+
 class _Stack:
     """The blocks ``indices`` padded to one size ``M`` and stacked (block first).
 
@@ -89,16 +96,15 @@ class _Stack:
             self.om[j, m:] = basis.omega[b].max() * (1.5 + 0.01 * np.arange(size - m))
             self.g[j, :m, :m] = basis.g[np.ix_(b, b)]
             k2[j, :m, :m] = basis.k2[np.ix_(b, b)]
-        self.lt = self.lt_inv = None
-        if basis.turning:  # L^T(W) and its inverse at every speed, (step, block, M, M)
+        self.lt = None
+        if basis.turning:  # L^T(W) at every speed, (step, block, M, M)
             k = np.eye(size) * self.om[None, :, None, :] ** 2 + (
                 speeds[:, None, None, None] ** 2 * k2[None])
             self.lt = _swap(np.linalg.cholesky(k))
-            self.lt_inv = np.linalg.inv(self.lt)
 
     def frame(self, s: int, j=slice(None)):
-        """``(L^T, L^-T)`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
-        return None if self.lt is None else (self.lt[s, j], self.lt_inv[s, j])
+        """``L^T`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
+        return None if self.lt is None else self.lt[s, j]
 
     def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
         """``S(W) [a b]`` for real ``ab`` (block, 2 M, k), using the structure of ``S``."""
@@ -108,21 +114,35 @@ class _Stack:
         if lt is None:
             om = self.om[:, :, None]
             return np.concatenate([om * bot, -om * top - gyro], axis=1)
-        return np.concatenate([lt[0] @ bot, -(_swap(lt[0]) @ top) - gyro], axis=1)
+        return np.concatenate([lt @ bot, -(_swap(lt) @ top) - gyro], axis=1)
 
     def to_x(self, y: np.ndarray, lt) -> np.ndarray:
         """Rest energy coordinates ``[Omega eta; eta']`` (block, 2 M, k) to ``x``."""
         if lt is None:
             return y
         n = self.size
-        return np.concatenate([lt[0] @ (y[:, :n] / self.om[:, :, None]), y[:, n:]], axis=1)
+        return np.concatenate([lt @ (y[:, :n] / self.om[:, :, None]), y[:, n:]], axis=1)
 
     def to_rest(self, x: np.ndarray, lt, j=slice(None)) -> np.ndarray:
         """``x`` (block, 2 M, k) to unit vectors in the rest energy coordinates."""
         if lt is not None:
             n = self.size
-            x = np.concatenate([self.om[j, :, None] * (lt[1] @ x[:, :n]), x[:, n:]], axis=1)
+            top = self.om[j, :, None] * np.linalg.solve(lt, x[:, :n])
+            x = np.concatenate([top, x[:, n:]], axis=1)
         return x / np.linalg.norm(x, axis=1, keepdims=True)
+
+    def rest_of_modes(self, ab: np.ndarray, omega: np.ndarray, turning: bool) -> np.ndarray:
+        """Converged ``ab = [Re x, Im x]`` (block, 2 M, 2 M) to unit rest vectors, same form.
+
+        Turning carrier: ``eta = eta' / (i omega)`` of an eigenvector, so the top half is
+        ``Omega x_bot / (i omega)`` (no solve with ``L^T``).
+        """
+        n = self.size
+        if turning:
+            scale = self.om[:, :, None] / omega[:, None, :]  # (block, M, branch)
+            top = np.concatenate([scale * ab[:, n:, n:], -scale * ab[:, n:, :n]], axis=2)
+            ab = np.concatenate([top, ab[:, n:]], axis=1)
+        return _normalise(ab)
 
     def pad(self, j: int, y: np.ndarray) -> np.ndarray:
         """Block ``j``'s (2 m, m) rest vectors into (2 M, M), the padding modes' own added."""
@@ -145,10 +165,8 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     That is ``sqrt 2 ab`` orthogonal. Newton-Schulz steps ``ab (3/2 - ab^T ab)`` (products
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
-    m = ab.shape[-1] // 2
-    norm = np.sqrt(np.sum(ab[..., :m] ** 2 + ab[..., m:] ** 2, axis=-2))  # |x_k|, (..., m)
-    ab = ab / np.concatenate([norm, norm], axis=-1)[..., None, :]
-    eye = np.eye(2 * m)
+    ab = _normalise(ab)
+    eye = np.eye(ab.shape[-1])
     gram = _swap(ab) @ ab
     err = np.abs(2.0 * gram - eye).max()
     if err > 1e-2:
@@ -171,8 +189,11 @@ def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
 
 
 def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
-    """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does."""
-    x = _complex(ab)
+    """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does.
+
+    ``ab``, ``prev_rest`` real pairs ``[Re, Im]``; ``b`` complex ``x^H H x`` (block, M, M).
+    """
+    x, prev = _complex(ab), _complex(prev_rest)
     for j in np.flatnonzero(close.any(axis=(1, 2))):
         cj = close[j]
         _, label = connected_components(cj | cj.T, directed=False)
@@ -181,7 +202,7 @@ def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
             val, vec = np.linalg.eigh(b[j][np.ix_(c, c)])
             new = x[j][:, c] @ vec
             rest = st.to_rest(new[None], st.frame(s, slice(j, j + 1)), slice(j, j + 1))[0]
-            pick = _assign(prev_rest[j][:, c], rest, -val / (2 * np.pi), f_pred[j, c])
+            pick = _assign(prev[j][:, c], rest, -val / (2 * np.pi), f_pred[j, c])
             x[j][:, c] = new[:, pick]
     return _orthonormal(_real(x))
 
@@ -189,44 +210,67 @@ def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
 def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
     """Perturbation iterations at one speed from orthonormal ``ab = [Re x, Im x]``.
 
-    Returns (omega (block, M), x (block, 2 M, M)) or None when not converged.
+    All in real arithmetic (the complex ``B = x^H H x`` and ``N = x^T H x`` by their real
+    and imaginary parts). Returns (omega (block, M), ab (block, 2 M, 2 M)) or None when not
+    converged.
     """
     n = st.size
     lt = st.frame(s)
-    eye = np.eye(n)
     diag = np.arange(n)
+    rot = np.empty((len(st.indices), 2 * n, 2 * n))
     for _ in range(MAX_ITER):
-        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M)
+        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
         taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
-        b = 1j * ((taa + tbb) + 1j * (tab - tba))  # x^H H x, H = i S, x = a + i b
-        cpl = 1j * ((taa - tbb) + 1j * (tab + tba))  # x^T H x: coupling to the conjugates
-        mu = b[:, diag, diag].real.copy()
+        # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
+        # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
+        br, bi = tba - tab, taa + tbb
+        mu = br[:, diag, diag].copy()
         omega = -mu
+        br[:, diag, diag] = 0.0
+        bi[:, diag, diag] = 0.0
         floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
-        off = b.copy()
-        off[:, diag, diag] = 0.0
         gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
-        big = np.abs(off) > floor
-        close = big & (np.abs(off) > GAP_RATIO * np.abs(gap))
+        off2 = br * br + bi * bi
+        big = off2 > floor * floor
+        close = big & (off2 > GAP_RATIO**2 * gap * gap)
         if close.any():  # branches come close: solve each cluster in its subspace
+            b = br + 1j * bi
+            b[:, diag, diag] = mu
             ab = _solve_close(st, s, ab, b, close, prev_rest, f_pred)
             continue
-        c_pp = np.where(big, off, 0.0) / np.where(big, gap, 1.0)
-        conj_gap = mu[:, None, :] - omega[:, :, None]  # conjugates at +omega_j
-        d_np = cpl / conj_gap
-        second = np.sum(np.abs(c_pp) ** 2 * gap, axis=1) + np.sum(
-            np.abs(d_np) ** 2 * conj_gap, axis=1)
-        step = max(np.abs(c_pp).max(), np.abs(d_np).max())
+        inv_gap = np.divide(1.0, gap, out=np.zeros_like(gap), where=big)
+        cr, ci = br * inv_gap, bi * inv_gap  # C = B_jk / (mu_k - mu_j)
+        conj_gap = mu[:, None, :] + mu[:, :, None]  # mu_k - omega_j: conjugates at +omega_j
+        dr, di = -(tab + tba) / conj_gap, (taa - tbb) / conj_gap  # D = N_jk / (mu_k - omega_j)
+        c2, d2 = cr * cr + ci * ci, dr * dr + di * di
+        second = np.sum(c2 * gap, axis=1) + np.sum(d2 * conj_gap, axis=1)
+        step2 = max(c2.max(), d2.max())
         # x <- x (I + C) + conj(x) D, in real form.
-        cr, ci, dr, di = c_pp.real, c_pp.imag, d_np.real, d_np.imag
-        rot = np.concatenate([np.concatenate([eye + cr + dr, ci + di], axis=2),
-                              np.concatenate([di - ci, eye + cr - dr], axis=2)], axis=1)
+        np.add(cr, dr, out=rot[:, :n, :n])
+        np.add(ci, di, out=rot[:, :n, n:])
+        np.subtract(di, ci, out=rot[:, n:, :n])
+        np.subtract(cr, dr, out=rot[:, n:, n:])
+        rot[:, np.arange(2 * n), np.arange(2 * n)] += 1.0
         ab = ab @ rot
-        if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step <= VEC_TOL:
+        if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step2 <= VEC_TOL**2:
             # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
-            return -(mu + second), _complex(ab)
+            return -(mu + second), ab
         ab = _orthonormal(ab)
     return None
+
+
+def _continue_phase(prev: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``y`` with each column's phase turned to the previous one's (the predictor needs a
+    continuous phase); both ``[Re, Im]`` pairs (block, rows, 2 k)."""
+    m = y.shape[-1] // 2
+    pa, pb, ya, yb = prev[..., :m], prev[..., m:], y[..., :m], y[..., m:]
+    re = np.sum(pa * ya + pb * yb, axis=-2)  # prev^H y, (block, k)
+    im = np.sum(pa * yb - pb * ya, axis=-2)
+    size = np.hypot(re, im)
+    safe = size > 0
+    cos = np.where(safe, re / np.where(safe, size, 1.0), 1.0)[..., None, :]
+    sin = np.where(safe, -im / np.where(safe, size, 1.0), 0.0)[..., None, :]
+    return np.concatenate([cos * ya - sin * yb, sin * ya + cos * yb], axis=-1)
 
 
 def _extrapolation(known: np.ndarray, at: float) -> np.ndarray:
@@ -298,12 +342,12 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
     nb, n, steps = len(indices), st.size, speeds.size
     d_a = [rest_derivative(basis, i) for i in indices]
     omega = np.empty((steps, nb, n))
-    rest = np.empty((steps, nb, 2 * n, n), dtype=complex)
+    rest = np.empty((steps, nb, 2 * n, 2 * n))  # unit rest vectors, [Re y, Im y]
     slope0 = []
     for j, i in enumerate(indices):
         lam, y, sl = solve_speed(basis, i, speeds[0], True, d_a[j])
         omega[0, j] = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]])
-        rest[0, j] = st.pad(j, y)
+        rest[0, j] = _real(st.pad(j, y))
         slope0.append(sl)
     tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
     tick()
@@ -311,22 +355,22 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
         c = _extrapolation(speeds[max(s - 3, 0):s], speeds[s])
         pred = np.tensordot(c, rest[s - c.size:s], axes=1)
         f_pred = np.tensordot(c, omega[s - c.size:s], axes=1) / (2 * np.pi)
-        ab = _orthonormal(_real(st.to_x(pred, st.frame(s))))
+        ab = _orthonormal(st.to_x(pred, st.frame(s)))
         done = _refine(st, s, speeds[s], ab, rest[s - 1], f_pred)
         if done is None:  # no convergence: full solves, assigned as the tracker does
             y = np.empty_like(rest[s])
+            prev = _complex(rest[s - 1])
             for j, i in enumerate(indices):
                 lam, yj, _ = solve_speed(basis, i, speeds[s], False, d_a[j])
                 full = st.pad(j, yj)
                 f_new = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]]) / (2 * np.pi)
-                pick = _assign(rest[s - 1, j], full, f_new, f_pred[j])
-                omega[s, j], y[j] = 2 * np.pi * f_new[pick], full[:, pick]
+                pick = _assign(prev[j], full, f_new, f_pred[j])
+                omega[s, j], y[j] = 2 * np.pi * f_new[pick], _real(full[:, pick])
         else:
-            omega[s], y = done[0], st.to_rest(done[1], st.frame(s))
-        # Keep the phase of each branch continuous (for the linear predictor).
-        p = np.sum(rest[s - 1].conj() * y, axis=1, keepdims=True)
-        rest[s] = y * np.where(np.abs(p) > 0, p.conj() / np.maximum(np.abs(p), 1e-300), 1.0)
+            omega[s], y = done[0], st.rest_of_modes(done[1], done[0], basis.turning)
+        rest[s] = _continue_phase(rest[s - 1], y)
         tick()
+    rest = _complex(rest)
     for j, i in enumerate(indices):
         m = st.sizes[j]
         y, om = st.unpad(j, rest[:, j]), omega[:, j, :m]
