@@ -67,13 +67,6 @@ def _complex(ab: np.ndarray) -> np.ndarray:
     return ab[..., :m] + 1j * ab[..., m:]
 
 
-def _normalise(ab: np.ndarray) -> np.ndarray:
-    """Columns of ``x`` to unit length, ``ab = [Re x, Im x]`` (..., rows, 2 k)."""
-    m = ab.shape[-1] // 2
-    norm = np.sqrt(np.sum(ab[..., :m] ** 2 + ab[..., m:] ** 2, axis=-2))  # |x_k|, (..., k)
-    return ab / np.concatenate([norm, norm], axis=-1)[..., None, :]
-
-
 class _Stack:
     """The blocks ``indices`` padded to one size ``M`` and stacked (block first).
 
@@ -88,7 +81,7 @@ class _Stack:
         self.size = size
         self.om = np.empty((nb, size))
         self.g = np.zeros((nb, size, size))
-        k2 = np.zeros((nb, size, size))
+        self.k2 = k2 = np.zeros((nb, size, size))
         for j, i in enumerate(indices):
             b = basis.blocks[i]
             m = b.size
@@ -101,6 +94,7 @@ class _Stack:
             k = np.eye(size) * self.om[None, :, None, :] ** 2 + (
                 speeds[:, None, None, None] ** 2 * k2[None])
             self.lt = _swap(np.linalg.cholesky(k))
+        self.g_t = _swap(self.g).copy()
 
     def frame(self, s: int, j=slice(None)):
         """``L^T`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
@@ -131,19 +125,6 @@ class _Stack:
             x = np.concatenate([top, x[:, n:]], axis=1)
         return x / np.linalg.norm(x, axis=1, keepdims=True)
 
-    def rest_of_modes(self, ab: np.ndarray, omega: np.ndarray, turning: bool) -> np.ndarray:
-        """Converged ``ab = [Re x, Im x]`` (block, 2 M, 2 M) to unit rest vectors, same form.
-
-        Turning carrier: ``eta = eta' / (i omega)`` of an eigenvector, so the top half is
-        ``Omega x_bot / (i omega)`` (no solve with ``L^T``).
-        """
-        n = self.size
-        if turning:
-            scale = self.om[:, :, None] / omega[:, None, :]  # (block, M, branch)
-            top = np.concatenate([scale * ab[:, n:, n:], -scale * ab[:, n:, :n]], axis=2)
-            ab = np.concatenate([top, ab[:, n:]], axis=1)
-        return _normalise(ab)
-
     def pad(self, j: int, y: np.ndarray) -> np.ndarray:
         """Block ``j``'s (2 m, m) rest vectors into (2 M, M), the padding modes' own added."""
         n, m = self.size, self.sizes[j]
@@ -165,9 +146,14 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     That is ``sqrt 2 ab`` orthogonal. Newton-Schulz steps ``ab (3/2 - ab^T ab)`` (products
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
-    ab = _normalise(ab)
-    eye = np.eye(ab.shape[-1])
+    m = ab.shape[-1] // 2
+    eye = np.eye(2 * m)
     gram = _swap(ab) @ ab
+    d = gram.diagonal(axis1=-2, axis2=-1)
+    scale = 1.0 / np.sqrt(d[..., :m] + d[..., m:])  # 1 / |x_k|: unit columns first
+    scale = np.concatenate([scale, scale], axis=-1)
+    ab = ab * scale[..., None, :]
+    gram *= scale[..., :, None] * scale[..., None, :]
     err = np.abs(2.0 * gram - eye).max()
     if err > 1e-2:
         return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
@@ -188,12 +174,13 @@ def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
     return cols[np.argsort(rows)]
 
 
-def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
+def _solve_close(st: _Stack, s: int, ab, b, close, prev_x, f_pred):
     """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does.
 
-    ``ab``, ``prev_rest`` real pairs ``[Re, Im]``; ``b`` complex ``x^H H x`` (block, M, M).
+    ``ab``, ``prev_x`` (the previous speed's ``x``) real pairs ``[Re, Im]``; ``b`` complex
+    ``x^H H x`` (block, M, M).
     """
-    x, prev = _complex(ab), _complex(prev_rest)
+    x, prev = _complex(ab), st.to_rest(_complex(prev_x), st.frame(s - 1))
     for j in np.flatnonzero(close.any(axis=(1, 2))):
         cj = close[j]
         _, label = connected_components(cj | cj.T, directed=False)
@@ -207,17 +194,18 @@ def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
     return _orthonormal(_real(x))
 
 
-def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
+def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
     """Perturbation iterations at one speed from orthonormal ``ab = [Re x, Im x]``.
 
     All in real arithmetic (the complex ``B = x^H H x`` and ``N = x^T H x`` by their real
-    and imaginary parts). Returns (omega (block, M), ab (block, 2 M, 2 M)) or None when not
-    converged.
+    and imaginary parts). Returns (omega (block, M), ab (block, 2 M, 2 M), whether close
+    clusters were solved) or None when not converged.
     """
     n = st.size
     lt = st.frame(s)
     diag = np.arange(n)
     rot = np.empty((len(st.indices), 2 * n, 2 * n))
+    resolved = False
     for _ in range(MAX_ITER):
         t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
         taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
@@ -236,7 +224,8 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
         if close.any():  # branches come close: solve each cluster in its subspace
             b = br + 1j * bi
             b[:, diag, diag] = mu
-            ab = _solve_close(st, s, ab, b, close, prev_rest, f_pred)
+            ab = _solve_close(st, s, ab, b, close, prev_x, f_pred)
+            resolved = True
             continue
         inv_gap = np.divide(1.0, gap, out=np.zeros_like(gap), where=big)
         cr, ci = br * inv_gap, bi * inv_gap  # C = B_jk / (mu_k - mu_j)
@@ -254,7 +243,7 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
         ab = ab @ rot
         if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step2 <= VEC_TOL**2:
             # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
-            return -(mu + second), ab
+            return -(mu + second), ab, resolved
         ab = _orthonormal(ab)
     return None
 
@@ -283,23 +272,48 @@ def _extrapolation(known: np.ndarray, at: float) -> np.ndarray:
     return c
 
 
-def _slopes(basis: ModalBasis, index: int, w, omega, y) -> np.ndarray:
-    """``d omega / dW`` (step, branch) of unit rest-coordinate vectors ``y`` (step, 2 m, m)."""
-    b = basis.blocks[index]
-    m = b.size
-    g = basis.g[np.ix_(b, b)]
-    if not basis.turning:  # -2 u^T g v for y_2 = u + i v (g skew), as the reference
-        u, v = y[:, m:].real, y[:, m:].imag
-        return -2 * np.sum(u * (g @ v), axis=1)
-    eta = y[:, :m] / basis.omega[b][None, :, None]
-    lam = 1j * omega
-    p, q = eta.real, eta.imag
-    k2 = basis.k2[np.ix_(b, b)]
-    eg = 2j * np.sum(p * (g @ q), axis=1)  # eta^H g eta, g skew
-    ek = np.sum(p * (k2 @ p) + q * (k2 @ q), axis=1)  # eta^H k2 eta, k2 symmetric
-    num = eg * lam + 2 * w[:, None] * ek
-    den = 2 * lam * np.sum(np.abs(eta) ** 2, axis=1) + w[:, None] * eg
-    return (-num / den).imag
+def _observe(st: _Stack, w: float, omega, x):
+    """Slopes ``d omega / dW`` (block, M) and unit rest vectors of the converged ``x``
+    (block, 2 M, 2 M) at ``omega`` (block, M), in real arithmetic.
+
+    The vectors come back branch-major, ``(block, [Re | Im] column, row)``, for
+    :func:`_mac`.
+    """
+    n = st.size
+    xt = np.ascontiguousarray(_swap(x))
+    bot = xt[:, :, n:]  # eta' = x_bot
+    if st.lt is None:  # -2 u^T g v of y_2 = u + i v (g skew) over |y|^2, as the reference
+        y = xt
+        norm2 = _fold(np.sum(y * y, axis=2))
+        slope = -2 * np.sum(bot[:, :n] * (bot[:, n:] @ st.g_t), axis=2) / norm2
+    else:  # eta = eta' / (i omega) of an eigenvector (no solve with L^T)
+        om2 = np.concatenate([omega, omega], axis=1)[:, :, None]
+        eta = np.concatenate([bot[:, n:], -bot[:, :n]], axis=1) / om2  # [Re eta | Im eta]
+        eg = 2 * np.sum(eta[:, :n] * (eta[:, n:] @ st.g_t), axis=2)  # eta^H g eta = i eg
+        ek = _fold(np.sum(eta * (eta @ st.k2), axis=2))  # eta^H k2 eta (k2 symmetric)
+        e2 = _fold(np.sum(eta * eta, axis=2))
+        # d omega / dW = (2 W ek - omega eg) / (2 omega e2 + W eg), from
+        # eta^H (-omega^2 + i omega W g + K(W)) eta = 0 differentiated in W.
+        slope = (2 * w * ek - omega * eg) / (2 * omega * e2 + w * eg)
+        y = np.concatenate([st.om[:, None, :] * eta, bot], axis=2)  # [Omega eta; eta']
+        norm2 = _fold(np.sum(y * y, axis=2))
+    y /= np.sqrt(np.concatenate([norm2, norm2], axis=1))[:, :, None]
+    return slope, y
+
+
+def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``|a_k^H b_k|^2`` (block, M) of unit vectors from :func:`_observe`."""
+    n = a.shape[1] // 2
+    aa, ab, ba, bb = a[:, :n], a[:, n:], b[:, :n], b[:, n:]
+    re = np.sum(aa * ba + ab * bb, axis=2)
+    im = np.sum(aa * bb - ab * ba, axis=2)
+    return re * re + im * im
+
+
+def _fold(v: np.ndarray) -> np.ndarray:
+    """(..., 2 k) sums over ``[Re | Im]`` columns to (..., k)."""
+    k = v.shape[-1] // 2
+    return v[..., :k] + v[..., k:]
 
 
 def _positive_definite(basis: ModalBasis, index: int, speeds: np.ndarray) -> bool:
@@ -342,42 +356,54 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
     nb, n, steps = len(indices), st.size, speeds.size
     d_a = [rest_derivative(basis, i) for i in indices]
     omega = np.empty((steps, nb, n))
-    rest = np.empty((steps, nb, 2 * n, 2 * n))  # unit rest vectors, [Re y, Im y]
+    xs = np.empty((steps, nb, 2 * n, 2 * n))  # branch vectors x, [Re x, Im x]
+    y0 = np.empty((nb, 2 * n, n), dtype=complex)
     slope0 = []
     for j, i in enumerate(indices):
         lam, y, sl = solve_speed(basis, i, speeds[0], True, d_a[j])
         omega[0, j] = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]])
-        rest[0, j] = _real(st.pad(j, y))
+        y0[j] = st.pad(j, y)
         slope0.append(sl)
+    xs[0] = _real(st.to_x(y0, st.frame(0)))
+    slope = np.empty((steps, nb, n))
+    y_prev = np.ascontiguousarray(_swap(_real(y0)))  # unit, branch-major (as _observe)
+    min_mac = np.ones((nb, n))
     tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
     tick()
     for s in range(1, steps):
+        # x(W) is smooth in W (so is L^T(W)): extrapolated in x itself.
         c = _extrapolation(speeds[max(s - 3, 0):s], speeds[s])
-        pred = np.tensordot(c, rest[s - c.size:s], axes=1)
-        f_pred = np.tensordot(c, omega[s - c.size:s], axes=1) / (2 * np.pi)
-        ab = _orthonormal(st.to_x(pred, st.frame(s)))
-        done = _refine(st, s, speeds[s], ab, rest[s - 1], f_pred)
+        pred = c[-1] * xs[s - 1]
+        f_pred = c[-1] * omega[s - 1]
+        for k in range(2, c.size + 1):
+            pred += c[-k] * xs[s - k]
+            f_pred += c[-k] * omega[s - k]
+        f_pred /= 2 * np.pi
+        done = _refine(st, s, speeds[s], _orthonormal(pred), xs[s - 1], f_pred)
         if done is None:  # no convergence: full solves, assigned as the tracker does
-            y = np.empty_like(rest[s])
-            prev = _complex(rest[s - 1])
+            y = np.empty_like(y0)
+            prev = st.to_rest(_complex(xs[s - 1]), st.frame(s - 1))
             for j, i in enumerate(indices):
                 lam, yj, _ = solve_speed(basis, i, speeds[s], False, d_a[j])
                 full = st.pad(j, yj)
                 f_new = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]]) / (2 * np.pi)
                 pick = _assign(prev[j], full, f_new, f_pred[j])
-                omega[s, j], y[j] = 2 * np.pi * f_new[pick], _real(full[:, pick])
+                omega[s, j], y[j] = 2 * np.pi * f_new[pick], full[:, pick]
+            x, resolved = _real(st.to_x(y, st.frame(s))), True
         else:
-            omega[s], y = done[0], st.rest_of_modes(done[1], done[0], basis.turning)
-        rest[s] = _continue_phase(rest[s - 1], y)
+            omega[s], x, resolved = done
+        # The refinement keeps each branch's phase to first order (the correction has no
+        # component along x_k); a cluster solve or a full solve does not: turned back.
+        xs[s] = _continue_phase(xs[s - 1], x) if resolved else x
+        slope[s], y = _observe(st, speeds[s], omega[s], xs[s])
+        np.minimum(min_mac, _mac(y_prev, y), out=min_mac)
+        y_prev = y
         tick()
-    rest = _complex(rest)
     for j, i in enumerate(indices):
         m = st.sizes[j]
-        y, om = st.unpad(j, rest[:, j]), omega[:, j, :m]
-        slope = _slopes(basis, i, speeds, om, y)
-        slope[0] = slope0[j]
-        macs = np.abs(np.sum(y[:-1].conj() * y[1:], axis=1)) ** 2
-        out[i] = branch_arrays(basis, i, 1j * om, slope, y[0], macs.min(axis=0, initial=1.0))
+        slope[0, j, :m] = slope0[j]
+        out[i] = branch_arrays(basis, i, 1j * omega[:, j, :m], slope[:, j, :m],
+                               st.unpad(j, y0[j]), min_mac[j, :m])
     return out
 
 
