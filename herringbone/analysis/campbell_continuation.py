@@ -7,9 +7,10 @@ eigenvectors ``x_k`` with ``H x_k = -omega_k x_k``; their conjugates carry ``+om
 
 The first speed is a full block solve
 (:func:`~herringbone.analysis.campbell_sweep.solve_speed`, degenerate pairs split as in the
-reference). At every later speed the branch vectors ``X`` of the previous speeds are
-extrapolated linearly, orthonormalised, and refined by perturbation iterations in their own
-basis: with ``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order
+reference). At every later speed the branch vectors ``X`` of the previous three speeds are
+extrapolated quadratically (in ``x`` itself: ``L^T(W)`` is smooth in ``W``, so no change of
+frame per speed), orthonormalised (unit columns, then one Newton-Schulz step), and refined by
+perturbation iterations in their own basis, all in real arithmetic: with ``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order
 corrections ``x_k += sum_j B_jk / (mu_k - mu_j) x_j + N_jk / (mu_k - omega_j) conj(x_j)``
 converge quadratically, and the eigenvalue is the Rayleigh quotient plus its second-order
 term. A step is accepted when that second-order term is below ``EIG_RTOL`` and the vector
@@ -25,7 +26,9 @@ frequency predictor). A step that does not converge in ``MAX_ITER`` iterations i
 full and assigned the same way. Exactly degenerate pairs that do not split (couplings at
 round-off, ``COUPLING_FLOOR``) keep their vectors, as the tracker's cluster alignment does.
 
-All blocks are advanced together: each is padded to the largest block with decoupled modes
+The slopes (``eta = eta' / (i omega)`` of each eigenvector with a turning carrier, so no
+solve with ``L^T``) and the MAC of consecutive speeds are taken per speed on the stacked
+blocks, while they are in cache. All blocks are advanced together: each is padded to the largest block with decoupled modes
 above its spectrum (exact eigenvectors, zero couplings, dropped from the results) and the
 iterations run on stacked arrays, so the Python overhead is paid once per speed.
 
@@ -74,7 +77,7 @@ class _Stack:
     modes sit above the block's spectrum, uncoupled.
     """
 
-    def __init__(self, basis: ModalBasis, indices: list[int], speeds: np.ndarray):
+    def __init__(self, basis: ModalBasis, indices: list[int], factors: list):
         self.indices = indices
         self.sizes = [basis.blocks[i].size for i in indices]
         nb, size = len(indices), max(self.sizes)
@@ -91,9 +94,11 @@ class _Stack:
             k2[j, :m, :m] = basis.k2[np.ix_(b, b)]
         self.lt = None
         if basis.turning:  # L^T(W) at every speed, (step, block, M, M)
-            k = np.eye(size) * self.om[None, :, None, :] ** 2 + (
-                speeds[:, None, None, None] ** 2 * k2[None])
-            self.lt = _swap(np.linalg.cholesky(k))
+            self.lt = np.zeros((factors[0].shape[0], nb, size, size))
+            for j, f in enumerate(factors):
+                m = self.sizes[j]
+                self.lt[:, j, :m, :m] = f
+                self.lt[:, j, np.arange(m, size), np.arange(m, size)] = self.om[j, m:]
         self.g_t = _swap(self.g).copy()
 
     def frame(self, s: int, j=slice(None)):
@@ -211,37 +216,41 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
         taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
         # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
         # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
+        # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
         br, bi = tba - tab, taa + tbb
-        mu = br[:, diag, diag].copy()
-        omega = -mu
-        br[:, diag, diag] = 0.0
-        bi[:, diag, diag] = 0.0
+        mu = 2.0 * tba[:, diag, diag]
         floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
         gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
-        off2 = br * br + bi * bi
+        off2 = br * br
+        off2 += bi * bi
+        off2[:, diag, diag] = 0.0
         big = off2 > floor * floor
-        close = big & (off2 > GAP_RATIO**2 * gap * gap)
-        if close.any():  # branches come close: solve each cluster in its subspace
+        inv_gap = np.zeros_like(gap)
+        with np.errstate(divide="ignore"):
+            np.divide(1.0, gap, out=inv_gap, where=big)
+        c2 = off2 * inv_gap * inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
+        if (c2 > GAP_RATIO**2).any():  # branches come close: solve each cluster in its subspace
             b = br + 1j * bi
             b[:, diag, diag] = mu
-            ab = _solve_close(st, s, ab, b, close, prev_x, f_pred)
+            ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
             resolved = True
             continue
-        inv_gap = np.divide(1.0, gap, out=np.zeros_like(gap), where=big)
-        cr, ci = br * inv_gap, bi * inv_gap  # C = B_jk / (mu_k - mu_j)
-        conj_gap = mu[:, None, :] + mu[:, :, None]  # mu_k - omega_j: conjugates at +omega_j
-        dr, di = -(tab + tba) / conj_gap, (taa - tbb) / conj_gap  # D = N_jk / (mu_k - omega_j)
-        c2, d2 = cr * cr + ci * ci, dr * dr + di * di
-        second = np.sum(c2 * gap, axis=1) + np.sum(d2 * conj_gap, axis=1)
-        step2 = max(c2.max(), d2.max())
+        cr, ci = br * inv_gap, bi * inv_gap
+        inv_conj = 1.0 / (mu[:, None, :] + mu[:, :, None])  # 1 / (mu_k - omega_j)
+        nr, ni = tab + tba, taa - tbb  # -Re N, Im N
+        n2 = nr * nr
+        n2 += ni * ni
+        dr, di = nr * -inv_conj, ni * inv_conj  # D = N_jk / (mu_k - omega_j)
+        second = np.sum(off2 * inv_gap, axis=1) + np.sum(n2 * inv_conj, axis=1)
+        step2 = max(c2.max(), (n2 * inv_conj * inv_conj).max())
         # x <- x (I + C) + conj(x) D, in real form.
+        cr[:, diag, diag] = 1.0
         np.add(cr, dr, out=rot[:, :n, :n])
         np.add(ci, di, out=rot[:, :n, n:])
         np.subtract(di, ci, out=rot[:, n:, :n])
         np.subtract(cr, dr, out=rot[:, n:, n:])
-        rot[:, np.arange(2 * n), np.arange(2 * n)] += 1.0
         ab = ab @ rot
-        if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step2 <= VEC_TOL**2:
+        if (np.abs(second) <= EIG_RTOL * np.abs(mu)).all() and step2 <= VEC_TOL**2:
             # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
             return -(mu + second), ab, resolved
         ab = _orthonormal(ab)
@@ -316,17 +325,17 @@ def _fold(v: np.ndarray) -> np.ndarray:
     return v[..., :k] + v[..., k:]
 
 
-def _positive_definite(basis: ModalBasis, index: int, speeds: np.ndarray) -> bool:
-    """``K(W) = Omega^2 + W^2 k2`` positive definite at every speed (always, carrier held)."""
+def _factor(basis: ModalBasis, index: int, speeds: np.ndarray):
+    """``L^T(W)`` (step, m, m) of ``K(W) = Omega^2 + W^2 k2 = L L^T`` of block ``index``;
+    None where ``K(W)`` is not positive definite somewhere; True with the carrier held."""
     if not basis.turning:
         return True
     b = basis.blocks[index]
     k = np.diag(basis.omega[b] ** 2) + speeds[:, None, None] ** 2 * basis.k2[np.ix_(b, b)]
     try:
-        np.linalg.cholesky(k)
+        return _swap(np.linalg.cholesky(k))
     except np.linalg.LinAlgError:
-        return False
-    return True
+        return None
 
 
 def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> list:
@@ -347,12 +356,13 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
         whose problem is not Hermitian somewhere (damped, or ``K(W)`` not positive definite).
     """
     count = len(basis.blocks)
-    indices = [] if basis.damped else [
-        i for i in range(count) if _positive_definite(basis, i, speeds)]
+    factors = [None] * count if basis.damped else [
+        _factor(basis, i, speeds) for i in range(count)]
+    indices = [i for i in range(count) if factors[i] is not None]
     out = [None] * count
     if not indices:
         return out
-    st = _Stack(basis, indices, speeds)
+    st = _Stack(basis, indices, [factors[i] for i in indices])
     nb, n, steps = len(indices), st.size, speeds.size
     d_a = [rest_derivative(basis, i) for i in indices]
     omega = np.empty((steps, nb, n))
