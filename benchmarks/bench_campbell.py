@@ -6,6 +6,8 @@ numbers in docs/gyroscopic.md. Times the model build and real modal analysis sep
 the sweep, and compares the continuation in speed (default), the per-speed block solve
 (``method="full"``) and one full state-space eigenvalue solve per speed, all with one BLAS
 thread, for example:sondkar2012 (carrier held) and example:sondkar2012_planetary (turning).
+The last timing line is CPU time (``time.process_time``) of back-to-back pairs, the figure to
+read on a shared machine.
 """
 
 from __future__ import annotations
@@ -20,12 +22,12 @@ import scipy.linalg
 from threadpoolctl import threadpool_limits
 
 
-def _best(fn, repeat: int) -> list[float]:
+def _best(fn, repeat: int, clock=time.perf_counter) -> list[float]:
     runs = []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = clock()
         fn()
-        runs.append(time.perf_counter() - start)
+        runs.append(clock() - start)
     return runs
 
 
@@ -59,6 +61,12 @@ def bench(name: str, repeat: int) -> None:
         # Under a fluctuating load: pairs run back to back, the median of their ratios.
         pairs = [_best(full_state, 1)[0] * scale / _best(
             lambda: campbell(model, speeds, modal=modal), 1)[0] for _ in range(repeat)]
+        # CPU time of this process (time.process_time): less sensitive to other jobs on a
+        # shared machine than the wall clock.
+        cpu = time.process_time
+        cpu_pairs = [(_best(full_state, 1, cpu)[0] * scale,
+                      _best(lambda: campbell(model, speeds, modal=modal), 1, cpu)[0])
+                     for _ in range(repeat)]
     print(f"== {name}: DOF {model.dofs.size}, state {2 * model.dofs.size}, branches "
           f"{result.frequency_hz.shape[1]}, blocks {result.dataset.attrs['blocks']}")
     print(f"build + real modes: {t1 - t0:.2f} s")
@@ -72,6 +80,11 @@ def bench(name: str, repeat: int) -> None:
           f"method='full' / continuation: {min(runs_full) / min(runs):.1f} x")
     print(f"speed-up full state-space / continuation, back-to-back pairs: median "
           f"{np.median(pairs):.1f} x (range {min(pairs):.1f}-{max(pairs):.1f}, {repeat} pairs)")
+    cpu_full = min(p[0] for p in cpu_pairs)
+    cpu_cont = min(p[1] for p in cpu_pairs)
+    print(f"CPU time (process_time), best of {repeat}: continuation {cpu_cont:.3f} s, full "
+          f"state-space extrapolated {cpu_full:.2f} s: {cpu_full / cpu_cont:.1f} x; pairs median "
+          f"{np.median([f / c for f, c in cpu_pairs]):.1f} x")
     print(f"max percentage change 0-20,000 rpm: {result.max_percentage_change():.3f} %")
 
 
