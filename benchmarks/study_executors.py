@@ -22,6 +22,9 @@ import tempfile
 import time
 from pathlib import Path
 
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_name] = "1"  # one BLAS thread everywhere, before numpy loads (workers inherit)
+
 MONTE_CARLO = {
     "name": "tolerances",
     "base": "example:sondkar2012",
@@ -39,7 +42,8 @@ MONTE_CARLO = {
 
 
 def _run(study, out: Path, executor: str, workers: int):
-    """One run; returns (wall s, summary, end record of the run log). Cluster start excluded."""
+    """One run; returns (wall s, summary, end record of the run log, CPU s of the workers'
+    processes or None). Cluster start excluded."""
     from herringbone.study.runner import run_study
     from herringbone.study.store import StudyStore
 
@@ -49,20 +53,27 @@ def _run(study, out: Path, executor: str, workers: int):
         # single-threaded BLAS in the workers, as the process pool does
         for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
             os.environ[name] = "1"
-        with LocalCluster(n_workers=workers, threads_per_worker=1,
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                           dashboard_address=None) as cluster, Client(cluster) as client:
             from herringbone.study.worker import warm
 
             client.run(warm)  # warm the workers (run_study does it too: then a no-op)
+            cpu0 = client.run(time.process_time)
             t0 = time.perf_counter()
             summary = run_study(study, out, executor="dask", scheduler=client)
             wall = time.perf_counter() - t0
+            cpu1 = client.run(time.process_time)
+            worker_cpu = sum(cpu1[k] - cpu0[k] for k in cpu0)
     else:
+        from threadpoolctl import threadpool_limits
+
         t0 = time.perf_counter()
-        summary = run_study(study, out, executor=executor, workers=workers)
+        with threadpool_limits(limits=1):  # the serial yardstick: one BLAS thread too
+            summary = run_study(study, out, executor=executor, workers=workers)
         wall = time.perf_counter() - t0
+        worker_cpu = None
     end = [r for r in StudyStore(out).runs() if r["event"] == "end"][-1]
-    return wall, summary, end
+    return wall, summary, end, worker_cpu
 
 
 def main() -> None:
@@ -76,8 +87,6 @@ def main() -> None:
     parser.add_argument("--serial", action="store_true", help="also run serially")
     parser.add_argument("--stagger", action="store_true", help="also the 9-case study")
     args = parser.parse_args()
-    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[name] = "1"  # one BLAS thread everywhere (workers inherit it)
     mc = {**MONTE_CARLO, "samples": args.samples}
     studies = {f"monte carlo ({args.samples})": load_study(mc)}
     if args.stagger:
@@ -94,7 +103,7 @@ def main() -> None:
             for executor, workers in runs:
                 for k in range(args.repeat):
                     out = Path(tmp) / f"{study.name}-{executor}-{workers}-{k}"
-                    wall, summary, end = _run(study, out, executor, workers)
+                    wall, summary, end, worker_cpu = _run(study, out, executor, workers)
                     r = summary.computed / wall
                     rate[(executor, workers)] = max(rate.get((executor, workers), 0.0), r)
                     n = max(summary.computed, 1)
@@ -103,6 +112,15 @@ def main() -> None:
                           f"{1e3 * end['compute_s'] / n:.0f} ms, store "
                           f"{1e3 * end['store_s'] / n:.1f} ms; load {os.getloadavg()[0]:.1f})",
                           flush=True)
+                    # CPU time per case: the case itself, the rest of its worker process
+                    # (Dask task handling, encoding), the driver (store, in-process scheduler).
+                    case_cpu = 1e3 * end.get("compute_cpu_s", 0.0) / n
+                    extra = "" if worker_cpu is None else (
+                        f", worker overhead {1e3 * worker_cpu / n - case_cpu:.1f} ms")
+                    print(f"{'':22s} CPU per case: case {case_cpu:.0f} ms{extra}, driver "
+                          f"{1e3 * end.get('driver_cpu_s', 0.0) / n:.1f} ms; CPU-bound "
+                          f"rate {workers} x 1000 / case CPU = {workers * 1e3 / case_cpu:.2f} "
+                          "cases/s" if case_cpu > 0 else "", flush=True)
             ratio = rate[("dask", args.workers)] / rate[("dask", 1)]
             print(f"dask scaling, {label}: {args.workers} workers / 1 worker = {ratio:.2f} x "
                   "(cases per second)")

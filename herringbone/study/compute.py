@@ -198,11 +198,11 @@ def compute_case(task: CaseTask) -> xr.Dataset:
         One 0-d variable per metric (NaN when failed) plus the kept curves
         (``modes_frequency_hz`` (mode), ``response_force_max`` (response_frequency, mesh) ...);
         attrs ``case``, ``status`` ("ok" or "failed"), ``error``, ``traceback``, ``started``,
-        ``finished`` (ISO 8601 UTC), ``elapsed_s``, ``host``, ``pid``, ``run_id``,
-        ``study_hash``.
+        ``finished`` (ISO 8601 UTC), ``elapsed_s`` (wall), ``cpu_s`` (the worker process's
+        CPU time for the case), ``host``, ``pid``, ``run_id``, ``study_hash``.
     """
     started = datetime.now(UTC)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     values = {m.label: np.nan for m in task.metrics}
     status, error, trace = "ok", "", ""
     ctx = None
@@ -238,6 +238,7 @@ def compute_case(task: CaseTask) -> xr.Dataset:
         started=started.isoformat(),
         finished=datetime.now(UTC).isoformat(),
         elapsed_s=float(time.perf_counter() - t0),
+        cpu_s=float(time.process_time() - c0),
         host=socket.gethostname(),
         pid=int(os.getpid()),
         run_id=task.run_id,

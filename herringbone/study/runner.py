@@ -34,6 +34,7 @@ EXECUTORS = ("serial", "process", "dask")
 # Each worker process runs single-threaded BLAS: cases are the unit of parallelism, and
 # oversubscribing the cores with BLAS threads only slows a pool down.
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+MAX_CHUNK = 16  # cases per Dask task at most
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,8 @@ class RunSummary:
     run_id: str
     compute_s: float = 0.0
     store_s: float = 0.0
+    compute_cpu_s: float = 0.0
+    driver_cpu_s: float = 0.0
 
     @property
     def cases_per_s(self) -> float:
@@ -64,12 +67,16 @@ class RunSummary:
         )
 
     def cost_line(self) -> str:
-        """Per-case cost: wall, the case's own compute, the driver's store write."""
+        """Per-case cost: wall, the case's own compute, the driver's store write, and the CPU
+        time of the cases (in their workers) and of the driver (this process: storing,
+        and the scheduler of an in-process Dask cluster)."""
         n = max(self.computed, 1)
         return (
             f"run cost: {self.cases_per_s:.2f} cases/s, {1e3 * self.elapsed_s / n:.1f} ms "
             f"wall per case (compute {1e3 * self.compute_s / n:.1f} ms per case, summed over "
-            f"workers; store {1e3 * self.store_s / n:.1f} ms per case)"
+            f"workers; store {1e3 * self.store_s / n:.1f} ms per case; CPU: case "
+            f"{1e3 * self.compute_cpu_s / n:.1f} ms, driver {1e3 * self.driver_cpu_s / n:.1f} "
+            f"ms per case)"
         )
 
 
@@ -150,25 +157,35 @@ def connect(scheduler):
         ) from None
 
 
+def chunk_size(cases: int, workers: int) -> int:
+    """Cases per Dask task: about four tasks per worker thread (load balance, and an
+    interrupt loses at most a chunk in flight per worker), at most ``MAX_CHUNK``."""
+    return max(1, min(MAX_CHUNK, -(-cases // (4 * max(workers, 1)))))
+
+
 def _dask(tasks: list[CaseTask], client) -> Iterator[EncodedCase | xr.Dataset]:
     """Cases on a Dask cluster: the shared inputs (base gear set, analyses, metrics) are
-    scattered to the workers once, each task sends only its case (``study/worker.py``)."""
+    scattered to the workers once; each task carries a chunk of cases (``study/worker.py``)."""
     from dask.distributed import as_completed as dask_completed
 
-    from herringbone.study.worker import compute_shared, warm
+    from herringbone.study.worker import compute_chunk, warm
 
     client.run(warm)  # imports once per worker, before the first case
     shared = client.scatter(dataclasses.replace(tasks[0], case=None), broadcast=True)
-    keys = [f"herringbone-case-{t.case.id}-{t.run_id}" for t in tasks]
-    futures = client.map(compute_shared, [t.case for t in tasks], shared=shared, key=keys,
-                         pure=False)
-    by_key = {f.key: t for f, t in zip(futures, tasks, strict=True)}
+    size = chunk_size(len(tasks), sum(client.nthreads().values()))
+    chunks = [tasks[k:k + size] for k in range(0, len(tasks), size)]
+    keys = [f"herringbone-cases-{c[0].case.id}-{c[-1].case.id}-{c[0].run_id}" for c in chunks]
+    futures = client.map(compute_chunk, [[t.case for t in c] for c in chunks], shared=shared,
+                         key=keys, pure=False)
+    by_key = {f.key: c for f, c in zip(futures, chunks, strict=True)}
     try:
         for future in dask_completed(futures):
             try:
-                yield future.result()
-            except Exception as exc:  # the worker died on this task (KilledWorker ...)
-                yield _infrastructure_failure(by_key[future.key], exc)
+                results = future.result()
+            except Exception as exc:  # the worker died on this chunk (KilledWorker ...)
+                results = [_infrastructure_failure(t, exc) for t in by_key[future.key]]
+            future.release()  # the chunk's bytes are not kept on the worker
+            yield from results
     finally:
         for f in futures:
             f.cancel()
@@ -181,7 +198,8 @@ def _infrastructure_failure(task: CaseTask, exc: BaseException) -> xr.Dataset:
     ds = xr.Dataset({m.label: ((), float("nan")) for m in task.metrics})
     ds.attrs.update(
         case=int(task.case.id), status="failed",
-        error=printable(f"worker failed on this case: {type(exc).__name__}: {exc}"),
+        error=printable(f"worker failed on this case (or its chunk): {type(exc).__name__}: "
+                        f"{exc}"),
         traceback="",
         started=now, finished=now, elapsed_s=float("nan"), host="", pid=-1,
         run_id=task.run_id, study_hash=task.study_hash,
@@ -336,25 +354,28 @@ def _run(store: StudyStore, study: Study, cases: list[Case], base: dict, executo
         from herringbone.study.lifeline import sigterm_as_interrupt
 
         with sigterm_as_interrupt():
-            computed, failed, compute_s, store_s = _store_results(
-                results, store, run_id, bar, study.name, len(cases), len(done))
-    return RunSummary(store.path, len(cases), len(done), computed, failed,
-                      time.perf_counter() - t0, run_id, compute_s, store_s)
+            cost = _store_results(results, store, run_id, bar, study.name, len(cases),
+                                  len(done))
+    return RunSummary(store.path, len(cases), len(done), cost["computed"], cost["failed"],
+                      time.perf_counter() - t0, run_id, cost["compute_s"], cost["store_s"],
+                      cost["compute_cpu_s"], cost["driver_cpu_s"])
 
 
 def _store_results(results, store: StudyStore, run_id: str, progress, name: str, total: int,
-                   done: int) -> tuple[int, int, float, float]:
+                   done: int) -> dict:
     """Write each result as it arrives; log the run's end, also when interrupted.
 
     The end record carries the run's cost: ``elapsed_s`` (wall since the first submission),
     ``compute_s`` (the cases' own ``elapsed_s`` summed; over the workers' wall when
     parallel), ``store_s`` (wall spent writing cases), ``cases_per_s`` and the per-case
-    ``compute_ms_per_case`` / ``store_ms_per_case``.
+    ``compute_ms_per_case`` / ``store_ms_per_case``; CPU time: ``compute_cpu_s`` (the cases'
+    own ``cpu_s`` summed) and ``driver_cpu_s`` (this process over the run), with their
+    ``..._ms_per_case``.
     """
     computed = failed = 0
     interrupted = False
-    start = time.perf_counter()
-    compute_s = store_s = 0.0
+    start, cpu_start = time.perf_counter(), time.process_time()
+    compute_s = store_s = compute_cpu = 0.0
     try:
         with progress as bar:
             task_id = None if bar is None else bar.add_task(
@@ -365,6 +386,7 @@ def _store_results(results, store: StudyStore, run_id: str, progress, name: str,
                 store.write_case(ds)
                 store_s += time.perf_counter() - t_write
                 compute_s += float(ds.attrs.get("elapsed_s", 0.0))
+                compute_cpu += float(ds.attrs.get("cpu_s", 0.0))
                 computed += 1
                 failed += ds.attrs["status"] != "ok"
                 if bar is not None:
@@ -375,6 +397,8 @@ def _store_results(results, store: StudyStore, run_id: str, progress, name: str,
     finally:
         results.close()
         elapsed = time.perf_counter() - start
+        driver_cpu = time.process_time() - cpu_start
+        n = max(computed, 1)
         store.log_run(
             {
                 "run_id": run_id,
@@ -387,8 +411,13 @@ def _store_results(results, store: StudyStore, run_id: str, progress, name: str,
                 "compute_s": round(compute_s, 6),
                 "store_s": round(store_s, 6),
                 "cases_per_s": round(computed / elapsed, 6) if elapsed > 0 else 0.0,
-                "compute_ms_per_case": round(1e3 * compute_s / max(computed, 1), 3),
-                "store_ms_per_case": round(1e3 * store_s / max(computed, 1), 3),
+                "compute_ms_per_case": round(1e3 * compute_s / n, 3),
+                "store_ms_per_case": round(1e3 * store_s / n, 3),
+                "compute_cpu_s": round(compute_cpu, 6),
+                "driver_cpu_s": round(driver_cpu, 6),
+                "compute_cpu_ms_per_case": round(1e3 * compute_cpu / n, 3),
+                "driver_cpu_ms_per_case": round(1e3 * driver_cpu / n, 3),
             }
         )
-    return computed, failed, compute_s, store_s
+    return {"computed": computed, "failed": failed, "compute_s": compute_s,
+            "store_s": store_s, "compute_cpu_s": compute_cpu, "driver_cpu_s": driver_cpu}
