@@ -39,3 +39,34 @@ def test_end_record_carries_the_run_cost(tmp_path):
     assert f"{summary.cases_per_s:.2f} cases/s" in line
     assert f"compute {1e3 * summary.compute_s / 2:.1f} ms per case" in line
     assert f"store {1e3 * summary.store_s / 2:.1f} ms per case" in line
+
+
+def test_end_record_carries_cpu_time(tmp_path):
+    """CPU accounting (issue 15): each case's own CPU time, summed in the log; the driver's."""
+    study = load_study(write_study(tmp_path, TWO_CASES))
+    summary = run_study(study, tmp_path / "store", executor="serial")
+    store = StudyStore(summary.store)
+    end = [r for r in store.runs() if r["event"] == "end"][-1]
+    cpu = [store.load_case(r["case"]).attrs["cpu_s"] for r in store.index()]
+    wall = [store.load_case(r["case"]).attrs["elapsed_s"] for r in store.index()]
+    assert all(c > 0 for c in cpu)
+    assert end["compute_cpu_s"] == pytest.approx(sum(cpu), abs=2e-6)
+    # serial: the driver computes the cases too, so its CPU holds theirs
+    assert end["driver_cpu_s"] >= sum(cpu) - 2e-6
+    # one process, one BLAS thread: a case's CPU time cannot much exceed its wall
+    assert sum(cpu) <= 1.5 * sum(wall) + 0.05
+    assert end["compute_cpu_ms_per_case"] == pytest.approx(1e3 * sum(cpu) / 2, abs=2e-3)
+    assert f"CPU: case {1e3 * summary.compute_cpu_s / 2:.1f} ms" in summary.cost_line()
+
+
+@pytest.mark.parametrize("cases, workers, size", [
+    (300, 2, 16), (60, 2, 8), (9, 2, 2), (3, 4, 1), (1, 1, 1), (1000, 64, 4)])
+def test_dask_chunk_size(cases, workers, size):
+    """The smallest chunk giving at most four tasks per worker thread, capped at MAX_CHUNK."""
+    from herringbone.study.runner import MAX_CHUNK, chunk_size
+
+    got = chunk_size(cases, workers)
+    assert got == size and 1 <= got <= MAX_CHUNK
+    if got < MAX_CHUNK:
+        assert -(-cases // got) <= 4 * workers
+        assert got == 1 or -(-cases // (got - 1)) > 4 * workers
