@@ -9,13 +9,15 @@ The first speed is a full block solve
 (:func:`~herringbone.analysis.campbell_sweep.solve_speed`, degenerate pairs split as in the
 reference). At every later speed the branch vectors ``X`` of the previous three speeds are
 extrapolated quadratically (in ``x`` itself: ``L^T(W)`` is smooth in ``W``, so no change of
-frame per speed), orthonormalised (unit columns, then one Newton-Schulz step), and refined by
-perturbation iterations in their own basis, all in real arithmetic: with ``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order
-corrections ``x_k += sum_j B_jk / (mu_k - mu_j) x_j + N_jk / (mu_k - omega_j) conj(x_j)``
-converge quadratically, and the eigenvalue is the Rayleigh quotient plus its second-order
-term. A step is accepted when that second-order term is below ``EIG_RTOL`` and the vector
-correction below ``VEC_TOL``. This is a Rayleigh-quotient (inverse-iteration-like) refinement
-done for all branches at once with matrix products instead of one factorisation per branch.
+frame per speed), orthonormalised (unit columns, then one Newton-Schulz step) and refined
+by perturbation iterations in their own basis, all in real arithmetic: with
+``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order corrections
+``x_k += sum_j B_jk / (mu_k - mu_j) x_j + N_jk / (mu_k - omega_j) conj(x_j)`` converge
+quadratically, and the eigenvalue is the Rayleigh quotient plus its second-order term.
+A step is accepted when that second-order term is below ``EIG_RTOL`` and the vector
+correction below ``VEC_TOL``. This is a Rayleigh-quotient (inverse-iteration-like)
+refinement done for all branches at once with matrix products instead of one factorisation
+per branch.
 
 Gap test: where a coupling is not small against its frequency gap
 (``|B_jk| > GAP_RATIO |omega_j - omega_k|``), the branches come close (a crossing or a
@@ -28,9 +30,10 @@ round-off, ``COUPLING_FLOOR``) keep their vectors, as the tracker's cluster alig
 
 The slopes (``eta = eta' / (i omega)`` of each eigenvector with a turning carrier, so no
 solve with ``L^T``) and the MAC of consecutive speeds are taken per speed on the stacked
-blocks, while they are in cache. All blocks are advanced together: each is padded to the largest block with decoupled modes
-above its spectrum (exact eigenvectors, zero couplings, dropped from the results) and the
-iterations run on stacked arrays, so the Python overhead is paid once per speed.
+blocks, while they are in cache. All blocks are advanced together: each is padded to the
+largest block with decoupled modes above its spectrum (exact eigenvectors, zero couplings,
+dropped from the results) and the iterations run on stacked arrays, so the Python overhead
+is paid once per speed.
 
 A turning carrier whose ``K(W)`` is not positive definite somewhere in the sweep (divergence)
 and the damped problem are not Hermitian: such blocks come back ``None`` and the caller uses
