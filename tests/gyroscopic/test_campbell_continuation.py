@@ -150,3 +150,29 @@ def test_damped_and_divergent_fall_back_to_the_per_speed_solve(sondkar_model, so
 def test_unknown_method(sondkar_model):
     with pytest.raises(ConfigError, match="method"):
         campbell(sondkar_model, [0, 1000], method="fast")
+
+
+@pytest.mark.parametrize("max_iter", [0, 2])
+def test_full_solve_fallback_keeps_the_branches(monkeypatch, planetary, max_iter):
+    """Turning carrier, refinement cut short (0: every speed falls back to the full block
+    solve; 2: speeds needing a third iteration do): the same branches as ``method="full"``
+    (the fallback's vectors are assigned to the branches and continued from)."""
+    monkeypatch.setattr(cont, "MAX_ITER", max_iter)
+    calls = []
+    solve = cont.solve_speed
+    monkeypatch.setattr(cont, "solve_speed", lambda *a: calls.append(a[2]) or solve(*a))
+    speeds = SPEEDS[::4]
+    a = campbell(planetary, speeds).dataset
+    blocks = len(np.unique(a["block"].values))
+    fallbacks = len(calls) // blocks - 1  # the first speed is always a full solve
+    assert fallbacks == speeds.size - 1 if max_iter == 0 else 0 < fallbacks < speeds.size - 1, (
+        fallbacks, len(calls))
+    b = campbell(planetary, speeds, method="full").dataset
+    fa, fb, block = a["frequency_hz"].values, b["frequency_hz"].values, b["block"].values
+    for k in np.unique(block):
+        np.testing.assert_allclose(np.sort(fa[:, block == k], axis=1),
+                                   np.sort(fb[:, block == k], axis=1), rtol=1e-10, atol=0)
+    ok = _separated(fb, block, 1e-5)
+    np.testing.assert_allclose(fa[:, ok], fb[:, ok], rtol=1e-8, atol=0)
+    sl_a, sl_b = a["slope_hz_per_rpm"].values, b["slope_hz_per_rpm"].values
+    assert np.abs(sl_a[:, ok] - sl_b[:, ok]).max() < 1e-8 * np.abs(sl_b).max()
