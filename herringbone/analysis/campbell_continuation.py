@@ -369,7 +369,7 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
     nb, n, steps = len(indices), st.size, speeds.size
     d_a = [rest_derivative(basis, i) for i in indices]
     omega = np.empty((steps, nb, n))
-    xs = np.empty((steps, nb, 2 * n, 2 * n))  # branch vectors x, [Re x, Im x]
+    xs = np.empty((4, nb, 2 * n, 2 * n))  # the last four speeds' x, [Re x, Im x] (ring)
     y0 = np.empty((nb, 2 * n, n), dtype=complex)
     slope0 = []
     for j, i in enumerate(indices):
@@ -386,16 +386,17 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
     for s in range(1, steps):
         # x(W) is smooth in W (so is L^T(W)): extrapolated in x itself.
         c = _extrapolation(speeds[max(s - 3, 0):s], speeds[s])
-        pred = c[-1] * xs[s - 1]
+        pred = c[-1] * xs[(s - 1) % 4]
         f_pred = c[-1] * omega[s - 1]
         for k in range(2, c.size + 1):
-            pred += c[-k] * xs[s - k]
+            pred += c[-k] * xs[(s - k) % 4]
             f_pred += c[-k] * omega[s - k]
         f_pred /= 2 * np.pi
-        done = _refine(st, s, speeds[s], _orthonormal(pred), xs[s - 1], f_pred)
+        last = xs[(s - 1) % 4]
+        done = _refine(st, s, speeds[s], _orthonormal(pred), last, f_pred)
         if done is None:  # no convergence: full solves, assigned as the tracker does
             y = np.empty_like(y0)
-            prev = st.to_rest(_complex(xs[s - 1]), st.frame(s - 1))
+            prev = st.to_rest(_complex(last), st.frame(s - 1))
             for j, i in enumerate(indices):
                 lam, yj, _ = solve_speed(basis, i, speeds[s], False, d_a[j])
                 full = st.pad(j, yj)
@@ -407,8 +408,8 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
             omega[s], x, resolved = done
         # The refinement keeps each branch's phase to first order (the correction has no
         # component along x_k); a cluster solve or a full solve does not: turned back.
-        xs[s] = _continue_phase(xs[s - 1], x) if resolved else x
-        slope[s], y = _observe(st, speeds[s], omega[s], xs[s])
+        xs[s % 4] = _continue_phase(last, x) if resolved else x
+        slope[s], y = _observe(st, speeds[s], omega[s], xs[s % 4])
         np.minimum(min_mac, _mac(y_prev, y), out=min_mac)
         y_prev = y
         tick()
