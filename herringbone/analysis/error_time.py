@@ -57,6 +57,13 @@ MIN_PERIODS = 2
 MAX_PERIODS = 60
 MAX_STEPS = 3_000_000  # steps over all periods of one point (~30 us each)
 MAX_ACTIVE_SET = 30  # active-set tries per step
+INVERSE_BYTES = 256 * 2**20  # all-in-contact step inverses kept for a whole period up to this
+
+
+def _modal(c: np.ndarray) -> bool:
+    """Whether the modal damping matrix is diagonal (to round-off)."""
+    off = c - np.diag(np.diag(c))
+    return bool(np.abs(off).max(initial=0.0) <= 1e-12 * np.abs(c).max(initial=1e-300))
 
 
 @dataclass
@@ -111,42 +118,116 @@ class NewmarkSolver:
         eta = b[0].real / self.om2
         vel = np.zeros_like(eta)
         w = self.w_period * np.arange(1, drive.shape[0])
+        cd = np.diag(self.c)
+        modal = _modal(self.c)
         for lo in range(0, w.size, 256):
             ww = w[lo:lo + 256]
-            a = (np.diag(self.om2)[None] - (ww**2)[:, None, None] * np.eye(self.om2.size)
-                 + 1j * ww[:, None, None] * self.c[None])
-            x = np.linalg.solve(a, b[1 + lo:1 + lo + 256][..., None])[..., 0]
+            if modal:  # elementwise modal responses
+                x = b[1 + lo:1 + lo + 256] / (self.om2 - ww[:, None] ** 2 + 1j * ww[:, None] * cd)
+            else:
+                a = (np.diag(self.om2)[None] - (ww**2)[:, None, None] * np.eye(self.om2.size)
+                     + 1j * ww[:, None, None] * self.c[None])
+                x = np.linalg.solve(a, b[1 + lo:1 + lo + 256][..., None])[..., 0]
             eta += x.real.sum(axis=0)
             vel += (1j * ww[:, None] * x).real.sum(axis=0)
         return eta, vel
 
     def integrate(self, drive: np.ndarray,
-                  progress: Callable[[int, float], None] | None = None) -> TimeState:
-        """Whole periods from the state of ``drive`` until periodic (or capped)."""
+                  progress: Callable[[int, float], None] | None = None,
+                  stepwise: bool = False) -> TimeState:
+        """Whole periods from the state of ``drive`` until periodic (or capped).
+
+        ``stepwise``: the reference loop (one Python step at a time) instead of the block
+        recursion of :mod:`herringbone.analysis.error_blocks` (the same steps)."""
         p = self.p
         eta, vel = self.start(drive)
         n_mesh = p.kbar.size
         u = p.torque_deflection + self.vl @ eta
         acc = -self.om2 * eta - self.c @ vel + self.vl.T @ self._n(u, 0)
-        eye = np.eye(n_mesh)
-        g, kbar = self.g, p.kbar
-        off = self.c - np.diag(np.diag(self.c))
-        diagonal = np.abs(off).max(initial=0.0) <= 1e-12 * np.abs(self.c).max(initial=1e-300)
-        if diagonal:  # modal damping: the modal recursions are elementwise
-            cd, a0, a1, b4 = np.diag(self.c), 4 / self.dt**2, 2 / self.dt, 4 / self.dt
-            sd = 1.0 / (self.om2 + a0 + a1 * cd)
-            coef_e, coef_v, sb, vl = sd * (a0 + a1 * cd), sd * (b4 + cd), self.s_inv_b, self.vl
-        else:
-            step, drive_z, predict = self._step_matrices()
-            z = np.concatenate([eta, vel, acc])
         us = np.empty((self.n_time, n_mesh))
         ns = np.empty((self.n_time, n_mesh))
         fs = np.empty((self.n_time, n_mesh))
         prev, d_prev = None, None
         max_periods = min(MAX_PERIODS, max(MIN_PERIODS, MAX_STEPS // self.n_time))
         h = u - self.e[0] > 0
+        if stepwise or not _modal(self.c):  # the reference loop (dense damping: its step matrices)
+            one_period = self._stepwise(eta, vel, acc, h, us, ns, fs)
+        else:
+            one_period = self._blocks(eta, vel, acc, h, us, ns, fs)
         bound, periods = np.inf, 0
         for periods in range(1, max_periods + 1):
+            one_period()
+            # us holds t = dt..T (index 0 is t = T = 0 of the next period)
+            amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)
+            if prev is not None:
+                d = float(np.abs(us - prev).max())
+                if d_prev is not None and d_prev > 0:
+                    rho = min(d / d_prev, 0.999)
+                    bound = d / (1 - rho) / amp
+                elif d == 0:
+                    bound = 0.0
+                d_prev = d
+            if progress is not None:
+                progress(periods, bound)
+            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL:
+                break
+            if prev is None:
+                prev = us.copy()
+            else:
+                prev[...] = us
+        state = PeriodicState(
+            deflection=analysis(us, p.size), force=analysis(fs, p.size), drive=analysis(ns, p.size),
+            force_samples=fs[::self.refine].copy(), separation=1.0 - (fs > 0).mean(axis=0),
+            iterations=periods, converged=bool(bound <= PERIODIC_TOL), residual=float(bound))
+        return TimeState(state, float(bound), periods, state.converged)
+
+    def _blocks(self, eta, vel, acc, h, us, ns, fs):
+        """One period of the block recursion (:mod:`error_blocks`) per call."""
+        from herringbone.analysis.error_blocks import (
+            ModalBlocks,
+            contact_inverses,
+            integrate_period,
+        )
+
+        rec = ModalBlocks(self.vl, self.om2, np.diag(self.c), self.dt, self.n_time)
+        g, kbar = rec.g, self.p.kbar
+        if self.n_time * kbar.size**2 * 8 <= INVERSE_BYTES:  # once for all periods
+            every = contact_inverses(g, kbar, self.k, self.e)
+
+            def chunk(idx):
+                return self.k[idx], self.e[idx], tuple(x[idx] for x in every)
+        else:  # again each period, a chunk at a time
+
+            def chunk(idx):
+                k, e = self.k[idx], self.e[idx]
+                return k, e, contact_inverses(g, kbar, k, e)
+        state = {"xi": rec.state(eta, vel, self.vl.T @ self._n(self.p.torque_deflection
+                                                              + self.vl @ eta, 0)), "h": h}
+
+        def one_period():
+            state["xi"], state["h"] = integrate_period(
+                rec, state["xi"], state["h"], self.n_time, chunk, kbar,
+                self.p.torque_deflection, us, ns, fs, MAX_ACTIVE_SET)
+        return one_period
+
+    def _stepwise(self, eta, vel, acc, h, us, ns, fs):
+        """One period of the reference loop per call (one Python step at a time)."""
+        p = self.p
+        n_mesh = p.kbar.size
+        eye = np.eye(n_mesh)
+        g, kbar = self.g, p.kbar
+        diagonal = _modal(self.c)
+        if diagonal:  # modal damping: the modal recursions are elementwise
+            cd, a0, a1, b4 = np.diag(self.c), 4 / self.dt**2, 2 / self.dt, 4 / self.dt
+            sd = 1.0 / (self.om2 + a0 + a1 * cd)
+            coef_e, coef_v, sb, vl = sd * (a0 + a1 * cd), sd * (b4 + cd), self.s_inv_b, self.vl
+        else:
+            step, drive_z, predict = self._step_matrices()
+        st = {"eta": eta, "vel": vel, "acc": acc, "h": h,
+              "z": None if diagonal else np.concatenate([eta, vel, acc])}
+
+        def one_period():
+            eta, vel, acc, h, z = st["eta"], st["vel"], st["acc"], st["h"], st["z"]
             for j in range(self.n_time):
                 jj = (j + 1) % self.n_time
                 kt, et = self.k[jj], self.e[jj]
@@ -173,26 +254,8 @@ class NewmarkSolver:
                 else:
                     z = step @ z + drive_z @ n
                 us[jj], ns[jj], fs[jj] = u, n, f
-            # us holds t = dt..T (index 0 is t = T = 0 of the next period)
-            amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)
-            if prev is not None:
-                d = float(np.abs(us - prev).max())
-                if d_prev is not None and d_prev > 0:
-                    rho = min(d / d_prev, 0.999)
-                    bound = d / (1 - rho) / amp
-                elif d == 0:
-                    bound = 0.0
-                d_prev = d
-            if progress is not None:
-                progress(periods, bound)
-            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL:
-                break
-            prev = us.copy()
-        state = PeriodicState(
-            deflection=analysis(us, p.size), force=analysis(fs, p.size), drive=analysis(ns, p.size),
-            force_samples=fs[::self.refine].copy(), separation=1.0 - (fs > 0).mean(axis=0),
-            iterations=periods, converged=bool(bound <= PERIODIC_TOL), residual=float(bound))
-        return TimeState(state, float(bound), periods, state.converged)
+            st.update(eta=eta, vel=vel, acc=acc, h=h, z=z)
+        return one_period
 
     def _step_matrices(self):
         """One Newmark step as ``z' = A z + B n`` on ``z = [eta, eta', eta'']`` and the
