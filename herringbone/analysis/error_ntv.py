@@ -78,13 +78,14 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             r, t = receptance.batch(w, springs)
             r = np.concatenate([problem.compliance[None].astype(complex), r])
             solver = PeriodicSolver(problem, r)
-            start = solver.initial() if guess is None else guess
-            if problem.n_time > LONG_PERIOD_SAMPLES and not solver.forces(start)[1].all():
-                # a long period whose start already separates: Newton-GMRES at this size
-                # stalls for many minutes; integrate in time directly
-                state = _unsolved(solver, start)
-            else:
-                state = solver.solve(guess)
+            start = solver.initial()
+            opens = not solver.forces(start)[1].all()  # the superposition start separates
+            if opens and (guess is None or problem.n_time > LONG_PERIOD_SAMPLES):
+                # Newton-GMRES from a separating superposition stalls (for many minutes on a
+                # long period): integrate in time directly
+                state = _unsolved(solver, start if guess is None else guess)
+            else:  # a continued start that fails is retried from a superposition in contact
+                state = solver.solve(guess, retry=not opens)
             state, how, periodicity = _fallback(problem, solver, state, receptance, freq)
             guess = state.deflection if state.converged else None
             states.append(state)
@@ -110,16 +111,18 @@ def _unsolved(solver: PeriodicSolver, x: np.ndarray) -> PeriodicState:
 
 def _fallback(problem, solver, state, receptance, freq):
     """Where the harmonic balance did not converge: time integration to the periodic state
-    (:mod:`herringbone.analysis.error_time`) from it, then harmonic balance again from the
-    integrated state. Returns the state, its method and the measured periodicity (NaN where
-    no time integration ran)."""
+    (:mod:`herringbone.analysis.error_time`) from it; where that is not periodic to its
+    tolerance, harmonic balance again from the integrated state. A periodic integration is
+    kept: it resolves the contact kinks on its fine step, which the harmonic balance truncates
+    at ``H`` mesh harmonics. Returns the state, its method and the measured periodicity (NaN
+    where no time integration ran)."""
     if state.converged:
         return state, "harmonic balance", math.nan
     integrator = NewmarkSolver(problem, receptance, freq)
     if not integrator.feasible:  # the period is too long to integrate three times
         return state, "harmonic balance", math.nan
     timed = integrator.integrate(state.drive)
-    if problem.n_time > LONG_PERIOD_SAMPLES:  # Newton at this size stalls: keep the integration
+    if timed.converged or problem.n_time > LONG_PERIOD_SAMPLES:  # (Newton stalls at that size)
         return timed.state, "time integration", timed.periodicity
     refined = solver.solve(timed.state.deflection, retry=False)  # the superposition failed
     if refined.converged:

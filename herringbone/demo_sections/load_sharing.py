@@ -134,6 +134,7 @@ def section(report: Report, out: Path) -> None:
                   "harmonics (left s-p1 mesh; carrier support as the housing sensor).")
     report.preformatted(dyn.table())
     _ntv_line(report, runout, dyn)
+    _separated_line(report)
 
 
 def _ntv_line(report: Report, runout, ltv) -> None:
@@ -154,4 +155,25 @@ def _ntv_line(report: Report, runout, ltv) -> None:
         "own parametric response at the mesh harmonics, which the error lines leave out), "
         f"largest separation fraction {float(ntv['separation_fraction'].max()):.3f}, "
         f"{int(ntv['newton_iterations'][0])} Newton steps, "
+        f"{'converged' if bool(ntv['converged'][0]) else 'NOT converged'}, {took:.1f} s.")
+
+
+def _separated_line(report: Report) -> None:
+    """One line: a point whose teeth separate, integrated in time to its periodic state."""
+    import time
+
+    from herringbone.analysis.error_response import error_response
+
+    gs = _gear_set("example:sondkar2012", {"errors": {"planets": [{"planet": 1,
+                                                                     "runout": "110 um"}]}})
+    start = time.perf_counter()
+    ntv = error_response(gs, [1000.0], mesh_model="ntv", torque=667.0).dataset
+    took = time.perf_counter() - start
+    load = ntv["planet_load_max"].values[0]
+    report.text(
+        "Where the teeth separate (planet-1 runout 110 um at 667 N m, 1 kHz, L = Z_p = "
+        f"{ntv.attrs['common_period_mesh_cycles']} mesh cycles, 8 mesh harmonics): "
+        f"{str(ntv['method'].values[0])}, periodicity {float(ntv['periodicity'][0]):.1e}, "
+        f"planet 1 open {float(ntv['separation_fraction'].values[0].max()):.0%} of the period, "
+        f"largest dynamic planet loads {', '.join(f'{v / 1e3:.2f}' for v in load)} kN, "
         f"{'converged' if bool(ntv['converged'][0]) else 'NOT converged'}, {took:.1f} s.")
