@@ -7,10 +7,11 @@ solves it over a mesh-frequency sweep (each point continued from the previous on
 the result out like the superposition models (:mod:`herringbone.results.error_response`):
 force and sensor lines at the harmonics ``n / L`` of the period (the significant ones),
 planet-load maxima from the solved time grid, ``contact_loss`` and ``separation_fraction``
-from the solved contact state. Where the harmonic balance does not converge (tooth separation),
-the point is integrated in time to its periodic state and the harmonic balance restarted from
-there; ``method`` says which solution is reported and ``periodicity`` what the integration
-reached (:mod:`herringbone.analysis.error_time`).
+from the solved contact state. Where the superposition start separates, or the harmonic balance
+does not converge, the point is integrated in time to its periodic state (the harmonic balance
+is restarted from there only where the integration is not periodic); ``method`` says which
+solution is reported and ``periodicity`` what the integration reached
+(:mod:`herringbone.analysis.error_time`).
 """
 
 from __future__ import annotations

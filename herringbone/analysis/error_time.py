@@ -21,16 +21,17 @@ Implicit Newmark, average acceleration (trapezoidal, energy conserving, second o
 
 solved exactly by an active-set iteration: for the contact flags ``h`` of the guess,
 ``(I - G diag(kbar - k h)) u = a + G (k h e)``; the flags are recomputed from ``u`` until they
-repeat (a 16 x 16 solve per try: ``k(t)`` changes every step, so there is no factorisation to
-reuse; the solve costs less than looking one up).
+repeat (a 16 x 16 solve per try). With modal damping the steps run in blocks
+(:mod:`herringbone.analysis.error_blocks`: the same steps, the all-in-contact solves from
+inverses computed for many steps at once); the stepwise loop is kept as the reference
+(``integrate(..., stepwise=True)``) and for a non-modal damping matrix.
 
 The step is the harmonic balance's time grid refined an integer number of times (the grid
 points coincide, so the two solutions compare sample by sample), at least ``REFINE`` and so
 that the stiffest mode has ``omega dt <= OMEGA_DT``: the trapezoidal rule is only neutrally
 stable for unresolved stiff modes, and the contact switching pumps them (holding the stiff
 modes quasi-static would allow longer steps; it is not done: care is needed where a mesh opens,
-since a mode held up by the mesh springs then floats). With modal damping the modal recursions
-are elementwise (about 30 us a step), otherwise dense. Started from a harmonic-balance state
+since a mode held up by the mesh springs then floats). Started from a harmonic-balance state
 (converged or not: it is close) mapped to the modal state at ``t = 0``, it integrates whole
 periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after each period the
 largest change of ``u`` from the previous period ``d_n`` and its contraction ``rho = d_n /
