@@ -81,9 +81,11 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             solver = PeriodicSolver(problem, r)
             start = solver.initial()
             opens = not solver.forces(start)[1].all()  # the superposition start separates
-            if opens and (guess is None or problem.n_time > LONG_PERIOD_SAMPLES):
+            timed = bool(methods) and methods[-1] == "time integration"
+            if opens and (guess is None or timed or problem.n_time > LONG_PERIOD_SAMPLES):
                 # Newton-GMRES from a separating superposition stalls (for many minutes on a
-                # long period): integrate in time directly
+                # long period), and where it failed at the previous point it fails again:
+                # integrate in time directly (from the previous point's periodic state)
                 state = _unsolved(solver, start if guess is None else guess)
             else:  # a continued start that fails is retried from a superposition in contact
                 state = solver.solve(guess, retry=not opens)
