@@ -23,8 +23,8 @@ block. Where every mesh is in contact the step is linear, ``n_i = (kbar - k_i) u
     ``D_i = diag(kbar - k_i)``,   ``c_i = D_i M_i (a_i^free + G k_i e_i) + k_i e_i``
 
 (``a_i^free`` the part of ``a_i`` from ``xi_0``): two small BLAS products per step, the
-inverses computed for many steps at once. The block is run so optimistically (every mesh in
-contact, as at the previous step); its deflections ``u_i = a_i + G n_i`` are then checked
+inverses computed for many steps at once. A block is first run on that assumption (every mesh
+in contact, as at the previous step); its deflections ``u_i = a_i + G n_i`` are then checked
 against the contact condition in one product. From the first step that opens a mesh, the
 active-set iteration of the reference loop runs (flags from the all-in-contact try, a 16 x 16
 solve per try), step by step until every mesh is in contact again. Memory: the samples and

@@ -154,7 +154,7 @@ class NewmarkSolver:
         if stepwise or not _modal(self.c):  # the reference loop (dense damping: its step matrices)
             one_period = self._stepwise(eta, vel, acc, h, us, ns, fs)
         else:
-            one_period = self._blocks(eta, vel, acc, h, us, ns, fs)
+            one_period = self._blocks(eta, vel, h, us, ns, fs)
         bound, periods = np.inf, 0
         for periods in range(1, max_periods + 1):
             one_period()
@@ -182,7 +182,7 @@ class NewmarkSolver:
             iterations=periods, converged=bool(bound <= PERIODIC_TOL), residual=float(bound))
         return TimeState(state, float(bound), periods, state.converged)
 
-    def _blocks(self, eta, vel, acc, h, us, ns, fs):
+    def _blocks(self, eta, vel, h, us, ns, fs):
         """One period of the block recursion (:mod:`error_blocks`) per call."""
         from herringbone.analysis.error_blocks import (
             ModalBlocks,

@@ -21,6 +21,10 @@ pytestmark = pytest.mark.slow
 def test_demo_section(demo_dir):
     html = section_html(demo_dir, "Planet load sharing with pin-hole errors")
     assert html.count("<img") == 3 and "Bodas and Kahraman" in html
+    # the separated point: integrated in time to its periodic state, and converged
+    separated = html[html.index("Where the teeth separate"):]
+    assert "time integration, periodicity" in separated[:400]
+    assert "converged" in separated[:600] and "NOT converged" not in separated[:600]
     rows = list(csv.DictReader((demo_dir / "load_sharing_summary.csv").open()))
     assert len(rows) == 3 * 2 * 4
     first = [k for k in rows[0] if k.startswith("K_gamma")][0]
