@@ -56,7 +56,7 @@ OMEGA_DT = 4.0  # largest omega dt (the stiffest elastic mode)
 PERIODIC_TOL = 1e-6  # remaining transient / dynamic deflection amplitude
 MIN_PERIODS = 2
 MAX_PERIODS = 60
-MAX_STEPS = 3_000_000  # steps over all periods of one point (~30 us each)
+MAX_STEPS = 3_000_000  # steps over all periods of one point (~10-25 us each)
 MAX_ACTIVE_SET = 30  # active-set tries per step
 INVERSE_BYTES = 256 * 2**20  # all-in-contact step inverses kept for a whole period up to this
 
