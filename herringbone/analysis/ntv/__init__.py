@@ -186,8 +186,10 @@ def _solve(model, f, mesh_model, torque, method, stagger, progress, gyroscopic,
 
         sweep = (fast_sweep if fast else hb_sweep)(system, f, progress=progress, rows=rows)
         states, converged = list(sweep.states), sweep.converged.copy()
-        point_checks = check_sweep(system, Receptance(system, rows=rows), f, states,
-                                   sweep.coefficients, checks, fast=fast)
+        # The checks' block receptances (a second modal solve): only when they run.
+        receptance = None if checks == "none" else Receptance(system, rows=rows)
+        point_checks = check_sweep(system, receptance, f, states, sweep.coefficients, checks,
+                                   fast=fast)
         periods, periodic = np.zeros(f.size, dtype=int), np.zeros(f.size, dtype=bool)
         failed = [i for i, s in enumerate(states) if s is None]
         if failed:

@@ -27,8 +27,14 @@ is condensed into ``R_l`` exactly, the Newton matrix never sees the DOF set.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dgetrf, dgetrs
 
+from herringbone.analysis.ntv.condensed import (
+    MIN_CONDENSED,
+    Condensation,
+    CondensedFactor,
+    DenseFactor,
+    contact_meshes,
+)
 from herringbone.analysis.ntv.harmonic_balance import (
     LINEAR_HARMONICS,
     NEWTON_MAX_ITER,
@@ -64,17 +70,27 @@ class Chord:
         self.factorizations = 0
         self.steps = 0
         self._history = []  # the last two linear solutions: the next start by a secant
+        self._condensation = None  # the per-point part of the condensed Newton matrices
+        self._exact = None  # the receptance at which condensed steps were too slow
+        self.solved = []  # (eps, x) of the converged Newton solves, see newton()
 
     def _refactor(self, g, r, w) -> None:
-        lu, piv, info = dgetrf(self.hb.jacobian(g, r, w), overwrite_a=True)
-        if info != 0:  # as np.linalg.solve in the reference
-            raise np.linalg.LinAlgError(f"Newton matrix: LAPACK dgetrf info {info}")
-        self.factor = (lu, piv)
+        """Factorise the Newton matrix at the sampled derivatives ``g``: with the meshes
+        in contact condensed out (:mod:`~herringbone.analysis.ntv.condensed`) when at least
+        ``MIN_CONDENSED`` of them, and some others, are; the full matrix otherwise."""
+        hb = self.hb
+        contact = contact_meshes(g, hb._k, hb.system.kbar)
+        if MIN_CONDENSED <= contact.sum() < contact.size and self._exact is not r:
+            cond = self._condensation
+            if cond is None or not cond.matches(r, w, contact):
+                cond = self._condensation = Condensation(hb, r, w, contact)
+            self.factor = CondensedFactor(hb, cond, g, w)
+        else:
+            self.factor = DenseFactor(hb.jacobian(g, r, w))
         self.factorizations += 1
 
     def _solve(self, rhs: np.ndarray) -> np.ndarray:
-        x, _ = dgetrs(*self.factor, rhs)
-        return x
+        return self.factor.solve(rhs)
 
     def iterate(self, x, r, w, eps=0.0, contact=None, tol=None, max_iter=None):
         """Chord / Newton iterations from ``x`` (basis, mesh); returns (x, ok, steps).
@@ -89,6 +105,7 @@ class Chord:
         tol = NEWTON_TOL if tol is None else tol
         max_iter = NEWTON_MAX_ITER if max_iter is None else max_iter
         shape = x.shape
+        self._exact = None  # each stage tries the condensed matrices again
         res, g = hb.residual(x, r, w, contact, eps)
         norm = np.linalg.norm(res)
         fresh, steps, factors, start = False, 0, 0, norm
@@ -109,6 +126,8 @@ class Chord:
             if not fresh and not norm_t <= self.slow * norm:
                 self.factor = None  # stale matrix: refactor here and take a Newton step
                 continue
+            if fresh and self.factor.condensed and not norm_t <= self.slow * norm:
+                self._exact = r  # the condensed matrix is too rough here: full ones
             if fresh:  # a full Newton step: backtrack as the reference does
                 step = 1.0
                 while not (norm_t < (1 - 1e-4 * step) * norm or step < 1e-3):
@@ -122,8 +141,12 @@ class Chord:
             self.steps += 1
 
     def newton(self, x, r, w, eps, max_iter=None):
-        """As :meth:`HarmonicBalance.newton`: (x, converged, iterations)."""
-        return self.iterate(x, r, w, eps=eps, max_iter=max_iter)
+        """As :meth:`HarmonicBalance.newton`: (x, converged, iterations); a converged
+        ``x`` is logged in ``solved`` as ``(eps, x)`` (the caller empties the log)."""
+        x, ok, its = self.iterate(x, r, w, eps=eps, max_iter=max_iter)
+        if ok:
+            self.solved.append((eps, x))
+        return x, ok, its
 
     def solve_linear(self, r, w) -> HbPoint:
         """The linear time-varying solution (full contact) of ``J x = b``.
@@ -265,6 +288,7 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
             state = point.state(system, f, t)
         if state.separated.any():
             # Retry with twice the harmonics before giving up (to the BDF fallback).
+            start = full_contact.coefficients
             for count in (nonlinear_harmonics, 2 * nonlinear_harmonics):
                 if count not in solvers:
                     solvers[count] = chord_solver(system, count, n_time=8 * count)
@@ -273,9 +297,11 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
                 if previous is not None:
                     point = solvers[count].solve_nonlinear(r, w, previous, continued=True)
                 if point is None or not point.converged:
-                    point = solvers[count].solve_nonlinear(r, w, full_contact.coefficients)
+                    solvers[count].chord.solved = []
+                    point = solvers[count].solve_nonlinear(r, w, start)
                 if point.converged:
                     break
+                start = _first_stage(solvers[count], start)
             previous = point.coefficients if point.converged else None
             state = point.state(system, f, t) if point.converged else None
         else:
@@ -288,3 +314,18 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
         if progress is not None:
             progress(n + 1, freqs.size)
     return HbSweep(states, np.array(flags), np.array(ok), np.array(iters), coeffs)
+
+
+def _first_stage(hb: HarmonicBalance, default: np.ndarray) -> np.ndarray:
+    """Start of the retry's smoothing homotopy: the first (most smoothed) stage solution of
+    the failed homotopy of ``hb`` (order, mesh), else ``default``.
+
+    The heavily smoothed first stage has one solution, which the retry with more harmonics
+    reaches in a few steps from the fewer-harmonic one (from the full-contact solution the
+    first stage costs about as much as all later stages together); the later stages
+    continue from it exactly as in the reference.
+    """
+    if not hb.chord.solved:
+        return default
+    _, x = max(hb.chord.solved, key=lambda ex: ex[0])
+    return hb.basis.to_complex(x)
