@@ -29,7 +29,7 @@ from threadpoolctl import threadpool_limits
 
 from herringbone.analysis.ntv.mesh_models import DESCRIPTIONS, MESH_MODELS
 from herringbone.analysis.ntv.operator import NtvSystem, ntv_system
-from herringbone.analysis.ntv.periodic import N_HISTORY, PeriodicState
+from herringbone.analysis.ntv.periodic import N_HISTORY, PeriodicState, summaries
 from herringbone.errors import ConfigError
 from herringbone.geometry import mesh_helix_angle, sun_ring_phase
 from herringbone.model.assembly import Model
@@ -275,15 +275,7 @@ def _dataset(system: NtvSystem, f, states: list[PeriodicState], method, fallback
                             "period from time samples (all orders)",
     }
     arrays = {
-        "spectra": stack([s.harmonics(n) for s in states]),  # (freq, order, mesh)
-        "deflection_harmonics": stack([s.deflection_harmonics(n) for s in states]),
-        "force_max": stack([s.force_max for s in states]),
-        "force_rms": stack([s.force_rms for s in states]),
-        "dte_max": stack([s.dte_max for s in states]),
-        "separation": stack([s.separated for s in states]),
-        "min_deflection": stack([s.min_deflection for s in states]),
-        "mesh_force_mean": stack([s.mean_force for s in states]),
-        "mesh_force_time": stack([s.history() for s in states]),
+        **summaries(states, n),
         "element_max": stack([s.element_max for s in states]) if springs else None,
         # The static element loads of the NTV's own static solution (mean stiffness).
         "element_static": (element_rows(model, springs)[1] @ system.static_q

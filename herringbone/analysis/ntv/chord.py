@@ -161,7 +161,8 @@ class Chord:
         shape = (hb.basis.size, hb.system.kbar.size)
         hill = _Hill(hb, r, w)
         past = self._history
-        x0 = (2 * past[1] - past[0] if len(past) == 2 else past[0] if past
+        x0 = (3 * past[2] - 3 * past[1] + past[0] if len(past) == 3 else
+              2 * past[1] - past[0] if len(past) == 2 else past[0] if past
               else np.zeros(shape)).ravel()
         x, its = None, 0
         if self.factor is not None:
@@ -175,7 +176,7 @@ class Chord:
                 its += 1
         self.steps += its
         x = x.reshape(shape)
-        self._history = [*self._history[-1:], x]
+        self._history = [*self._history[-2:], x]
         n = hill.forces(x)
         # Reported as one iteration (one linear solve), as the reference does.
         return HbPoint(hb.basis.to_complex(x), False, True, 1, hb.basis.to_complex(n))

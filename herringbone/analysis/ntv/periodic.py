@@ -74,14 +74,10 @@ class PeriodicState:
 
     def harmonics(self, n_harmonics: int) -> np.ndarray:
         """``F_l`` for l = 0..n (``f = Re sum F_l exp(i l tau)``), shape (order, mesh)."""
-        spec = np.fft.rfft(self.force, axis=0) / self.force.shape[0]
-        spec[1:] *= 2.0
-        return spec[: n_harmonics + 1]
+        return spectrum(self.force, n_harmonics)
 
     def deflection_harmonics(self, n_harmonics: int) -> np.ndarray:
-        spec = np.fft.rfft(self.deflection, axis=0) / self.deflection.shape[0]
-        spec[1:] *= 2.0
-        return spec[: n_harmonics + 1]
+        return spectrum(self.deflection, n_harmonics)
 
     @property
     def mean_force(self) -> np.ndarray:
@@ -90,7 +86,7 @@ class PeriodicState:
     @property
     def force_max(self) -> np.ndarray:
         """``max_t |f - mean f|``, N, shape (mesh,)."""
-        return np.abs(self.force - self.mean_force).max(axis=0)
+        return _swing(self.force)
 
     @property
     def force_rms(self) -> np.ndarray:
@@ -99,7 +95,7 @@ class PeriodicState:
 
     @property
     def dte_max(self) -> np.ndarray:
-        return np.abs(self.deflection - self.deflection.mean(axis=0)).max(axis=0)
+        return _swing(self.deflection)
 
     @property
     def min_deflection(self) -> np.ndarray:
@@ -114,3 +110,40 @@ class PeriodicState:
         """Total force at ``n`` phases (``n`` divides ``N_FINE``), shape (time, mesh)."""
         step = self.force.shape[0] // n
         return self.force[::step][:n]
+
+
+def spectrum(samples: np.ndarray, n_harmonics: int) -> np.ndarray:
+    """``X_l`` for l = 0..n of ``x = Re sum X_l exp(i l tau)`` sampled at :func:`fine_phase`:
+    samples (..., time, mesh) to (..., order, mesh)."""
+    spec = np.fft.rfft(samples, axis=-2)[..., : n_harmonics + 1, :] / samples.shape[-2]
+    spec[..., 1:, :] *= 2.0
+    return spec
+
+
+def _swing(samples: np.ndarray) -> np.ndarray:
+    """``max_t |x - mean x|`` of samples (..., time, mesh): (..., mesh)."""
+    return np.abs(samples - samples.mean(axis=-2, keepdims=True)).max(axis=-2)
+
+
+def summaries(states: list[PeriodicState], n_harmonics: int,
+              n_history: int = N_HISTORY) -> dict:
+    """The reported per-point quantities of many states at once, stacked over the points
+    (first axis): ``spectra`` and ``deflection_harmonics`` (point, order 0..n, mesh),
+    ``force_max``, ``force_rms``, ``dte_max``, ``separation``, ``min_deflection``,
+    ``mesh_force_mean`` (point, mesh) and ``mesh_force_time`` (point, time, mesh): the
+    reductions of the :class:`PeriodicState` properties, over the stacked samples."""
+    force = np.stack([s.force for s in states])
+    deflection = np.stack([s.deflection for s in states])
+    low = deflection.min(axis=1)
+    step = force.shape[1] // n_history
+    return {
+        "spectra": spectrum(force, n_harmonics),
+        "deflection_harmonics": spectrum(deflection, n_harmonics),
+        "force_max": _swing(force),
+        "force_rms": force.std(axis=1),
+        "dte_max": _swing(deflection),
+        "separation": low <= 0.0,
+        "min_deflection": low,
+        "mesh_force_mean": force.mean(axis=1),
+        "mesh_force_time": force[:, ::step][:, :n_history],
+    }
