@@ -13,9 +13,10 @@ import pytest
 
 from herringbone.analysis.ntv import ntv_system
 from herringbone.analysis.ntv.condensed import (
+    CONTACT_TOL,
     Condensation,
     CondensedFactor,
-    contact_meshes,
+    contact_deviation,
     real_receptance,
 )
 from herringbone.analysis.ntv.harmonic_balance import HarmonicBalance, Receptance
@@ -61,7 +62,7 @@ def test_condensed_step_equals_dense_solve(problem):
     rng = np.random.default_rng(7)
     separating = np.arange(1, 16, 2)  # the ring-planet meshes, as in the sweep
     g = _derivatives(hb, separating, rng)
-    contact = contact_meshes(g, hb._k, system.kbar)
+    contact = contact_deviation(g, hb._k, system.kbar) <= CONTACT_TOL
     assert np.array_equal(np.flatnonzero(~contact), separating)
     factor = CondensedFactor(hb, Condensation(hb, r, w, contact), g, w)
     b = rng.normal(size=hb.basis.size * system.kbar.size)

@@ -29,11 +29,13 @@ from __future__ import annotations
 import numpy as np
 
 from herringbone.analysis.ntv.condensed import (
+    CONTACT_TOL,
     MIN_CONDENSED,
+    NEAR_EXACT,
     Condensation,
     CondensedFactor,
     DenseFactor,
-    contact_meshes,
+    contact_deviation,
 )
 from herringbone.analysis.ntv.harmonic_balance import (
     LINEAR_HARMONICS,
@@ -79,12 +81,13 @@ class Chord:
         in contact condensed out (:mod:`~herringbone.analysis.ntv.condensed`) when at least
         ``MIN_CONDENSED`` of them, and some others, are; the full matrix otherwise."""
         hb = self.hb
-        contact = contact_meshes(g, hb._k, hb.system.kbar)
+        dev = contact_deviation(g, hb._k, hb.system.kbar)
+        contact = dev <= CONTACT_TOL
         if MIN_CONDENSED <= contact.sum() < contact.size and self._exact is not r:
             cond = self._condensation
             if cond is None or not cond.matches(r, w, contact):
                 cond = self._condensation = Condensation(hb, r, w, contact)
-            self.factor = CondensedFactor(hb, cond, g, w)
+            self.factor = CondensedFactor(hb, cond, g, w, dev[contact].max())
         else:
             self.factor = DenseFactor(hb.jacobian(g, r, w))
         self.factorizations += 1
@@ -126,7 +129,8 @@ class Chord:
             if not fresh and not norm_t <= self.slow * norm:
                 self.factor = None  # stale matrix: refactor here and take a Newton step
                 continue
-            if fresh and self.factor.condensed and not norm_t <= self.slow * norm:
+            if (fresh and self.factor.condensed and self.factor.deviation > NEAR_EXACT
+                    and not norm_t <= self.slow * norm):
                 self._exact = r  # the condensed matrix is too rough here: full ones
             if fresh:  # a full Newton step: backtrack as the reference does
                 step = 1.0

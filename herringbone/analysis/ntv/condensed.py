@@ -32,6 +32,7 @@ import numpy as np
 from scipy.linalg.lapack import dgetrf, dgetrs
 
 CONTACT_TOL = 1e-2  # |g - g_contact| / max k_j at every sample: the mesh is condensed
+NEAR_EXACT = 1e-3  # condensed meshes this close: the condensed matrix is the Newton matrix
 MIN_CONDENSED = 2  # condense only when at least this many meshes stay in contact
 
 
@@ -54,12 +55,13 @@ class DenseFactor:
         return dgetrs(*self.lu, rhs)[0]
 
 
-def contact_meshes(g: tuple, k: np.ndarray, kbar: np.ndarray) -> np.ndarray:
-    """Meshes whose sampled derivatives ``g = (g_u, g_v)`` (time, mesh) are the full-contact
-    ones ``kbar - k`` to ``CONTACT_TOL`` of ``max_t k_j``: bool (mesh,)."""
+def contact_deviation(g: tuple, k: np.ndarray, kbar: np.ndarray) -> np.ndarray:
+    """How far each mesh's sampled derivatives ``g = (g_u, g_v)`` (time, mesh) are from the
+    full-contact ones ``kbar - k``, as a fraction of ``max_t k_j``: (mesh,). Meshes at most
+    ``CONTACT_TOL`` off are condensed."""
     g0 = kbar - k
     dev = np.maximum(np.abs(g[0] - g0).max(axis=0), np.abs(g[1] - g0).max(axis=0))
-    return dev <= CONTACT_TOL * np.abs(k).max(axis=0)
+    return dev / np.abs(k).max(axis=0)
 
 
 def mesh_blocks(hb, g_u: np.ndarray, g_v: np.ndarray, w: float) -> np.ndarray:
@@ -136,8 +138,9 @@ class CondensedFactor:
 
     condensed = True
 
-    def __init__(self, hb, cond: Condensation, g: tuple, w: float):
+    def __init__(self, hb, cond: Condensation, g: tuple, w: float, deviation: float = 0.0):
         self.cond, self.nm = cond, hb.system.kbar.size
+        self.deviation = float(deviation)  # contact_deviation of the condensed meshes
         self.nb = hb.basis.size
         ss = cond.ss
         t_s = mesh_blocks(hb, g[0][:, ss], g[1][:, ss], w)

@@ -185,11 +185,13 @@ class Basis:
 
 
 @lru_cache(maxsize=8)
-def _rotation(n_orders: int) -> np.ndarray:
-    """``exp(i l tau)`` at the fine phases, (time, order), l = 0..n-1 (read-only)."""
-    rot = np.exp(1j * np.outer(fine_phase(N_FINE), np.arange(n_orders)))
-    rot.flags.writeable = False
-    return rot
+def _rotation(n_orders: int) -> tuple[np.ndarray, np.ndarray]:
+    """``cos(l tau)``, ``sin(l tau)`` at the fine phases, (time, order) each, l = 0..n-1
+    (read-only): ``Re sum X_l exp(i l tau) = cos @ Re X - sin @ Im X``."""
+    lt = np.outer(fine_phase(N_FINE), np.arange(n_orders))
+    parts = np.cos(lt), np.sin(lt)
+    parts[0].flags.writeable = parts[1].flags.writeable = False
+    return parts
 
 
 @dataclass
@@ -215,15 +217,14 @@ class HbPoint:
         harmonic count: the output rows' dynamic part ``sum_(l>=1) Re T_l N_l e^(i l tau)``
         is sampled too (``element_max``); or ``element_harmonics`` ``T_l N_l`` (order, row).
         """
-        rot = _rotation(self.coefficients.shape[0])
-        elements = None
-        if element_harmonics is not None:
-            elements = (rot[:, 1:] @ element_harmonics[1:]).real
-        elif transfer is not None and self.forces is not None:
-            g = np.einsum("lrm,lm->lr", transfer[1:], self.forces[1:])  # (order, row)
-            elements = (rot[:, 1:] @ g).real
-        return PeriodicState.from_motion(system, (rot @ self.coefficients).real,
-                                         elements=elements)
+        cos, sin = _rotation(self.coefficients.shape[0])
+        g, elements = element_harmonics, None  # (order, row)
+        if g is None and transfer is not None and self.forces is not None:
+            g = np.einsum("lrm,lm->lr", transfer, self.forces)
+        if g is not None:
+            elements = cos[:, 1:] @ g[1:].real - sin[:, 1:] @ g[1:].imag
+        u = cos @ self.coefficients.real - sin @ self.coefficients.imag
+        return PeriodicState.from_motion(system, u, elements=elements)
 
 
 class HarmonicBalance:

@@ -126,24 +126,29 @@ def _swing(samples: np.ndarray) -> np.ndarray:
 
 
 def summaries(states: list[PeriodicState], n_harmonics: int,
-              n_history: int = N_HISTORY) -> dict:
-    """The reported per-point quantities of many states at once, stacked over the points
-    (first axis): ``spectra`` and ``deflection_harmonics`` (point, order 0..n, mesh),
+              n_history: int = N_HISTORY, chunk: int = 8) -> dict:
+    """The reported per-point quantities of many states, stacked over the points (first
+    axis): ``spectra`` and ``deflection_harmonics`` (point, order 0..n, mesh),
     ``force_max``, ``force_rms``, ``dte_max``, ``separation``, ``min_deflection``,
     ``mesh_force_mean`` (point, mesh) and ``mesh_force_time`` (point, time, mesh): the
-    reductions of the :class:`PeriodicState` properties, over the stacked samples."""
-    force = np.stack([s.force for s in states])
-    deflection = np.stack([s.deflection for s in states])
-    low = deflection.min(axis=1)
-    step = force.shape[1] // n_history
-    return {
-        "spectra": spectrum(force, n_harmonics),
-        "deflection_harmonics": spectrum(deflection, n_harmonics),
-        "force_max": _swing(force),
-        "force_rms": force.std(axis=1),
-        "dte_max": _swing(deflection),
-        "separation": low <= 0.0,
-        "min_deflection": low,
-        "mesh_force_mean": force.mean(axis=1),
-        "mesh_force_time": force[:, ::step][:, :n_history],
-    }
+    reductions of the :class:`PeriodicState` properties, ``chunk`` points at a time (a
+    chunk's samples stay in cache)."""
+    parts = []
+    for start in range(0, len(states), chunk):
+        group = states[start : start + chunk]
+        force = np.stack([s.force for s in group])
+        deflection = np.stack([s.deflection for s in group])
+        low = deflection.min(axis=1)
+        step = force.shape[1] // n_history
+        parts.append({
+            "spectra": spectrum(force, n_harmonics),
+            "deflection_harmonics": spectrum(deflection, n_harmonics),
+            "force_max": _swing(force),
+            "force_rms": force.std(axis=1),
+            "dte_max": _swing(deflection),
+            "separation": low <= 0.0,
+            "min_deflection": low,
+            "mesh_force_mean": force.mean(axis=1),
+            "mesh_force_time": force[:, ::step][:, :n_history],
+        })
+    return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
