@@ -304,6 +304,9 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
                 if point is None or not point.converged:
                     solvers[count].chord.solved = []
                     point = solvers[count].solve_nonlinear(r, w, start)
+                    if not point.converged and start is not full_contact.coefficients:
+                        # As the reference: the homotopy from the full-contact solution.
+                        point = solvers[count].solve_nonlinear(r, w, full_contact.coefficients)
                 if point.converged:
                     break
                 start = _first_stage(solvers[count], start)
@@ -325,10 +328,11 @@ def _first_stage(hb: HarmonicBalance, default: np.ndarray) -> np.ndarray:
     """Start of the retry's smoothing homotopy: the first (most smoothed) stage solution of
     the failed homotopy of ``hb`` (order, mesh), else ``default``.
 
-    The heavily smoothed first stage has one solution, which the retry with more harmonics
-    reaches in a few steps from the fewer-harmonic one (from the full-contact solution the
-    first stage costs about as much as all later stages together); the later stages
-    continue from it exactly as in the reference.
+    The heavily smoothed first stage is a regularised problem whose solution the retry with
+    more harmonics reaches in a step or two from the fewer-harmonic one (from the
+    full-contact solution it costs about as much as all later stages together); the later
+    stages continue from it as in the reference, and a retry that fails from there runs
+    again from the full-contact solution.
     """
     if not hb.chord.solved:
         return default
