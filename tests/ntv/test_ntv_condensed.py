@@ -16,6 +16,7 @@ from herringbone.analysis.ntv.condensed import (
     CONTACT_TOL,
     Condensation,
     CondensedFactor,
+    DenseFactor,
     contact_deviation,
     real_receptance,
 )
@@ -115,3 +116,17 @@ def test_summaries_equal_the_definitions():
         for key, value in want.items():
             np.testing.assert_allclose(out[key][i], value, rtol=1e-12, err_msg=key)
         np.testing.assert_array_equal(out["separation"][i], (p <= 0).any(axis=0))
+
+
+def test_single_precision_preconditioner(problem):
+    """The rounded factors solve to single precision, not more (they only precondition)."""
+    system, hb, r, w = problem
+    contact = np.ones_like(hb._k, dtype=bool)
+    _, g = hb.residual(np.zeros((hb.basis.size, system.kbar.size)), r, w, contact)
+    a = hb.jacobian(g, r, w)
+    factor = DenseFactor(a.copy())
+    b = np.random.default_rng(2).normal(size=a.shape[0])
+    want = np.linalg.solve(a, b)
+    err = np.abs(factor.precondition(b) - want).max() / np.abs(want).max()
+    assert np.abs(factor.solve(b) - want).max() <= 1e-12 * np.abs(want).max()
+    assert 1e-12 < err < 1e-4

@@ -170,7 +170,8 @@ class Chord:
               else np.zeros(shape)).ravel()
         x, its = None, 0
         if self.factor is not None:
-            x, its = _gmres(hill.matvec, self._solve, hill.b, x0, LINEAR_TOL, GMRES_MAX)
+            x, its = _gmres(hill.matvec, self.factor.precondition, hill.b, x0, LINEAR_TOL,
+                            GMRES_MAX)
         if x is None or its > GMRES_REFACTOR:
             contact = np.ones_like(hb._k, dtype=bool)
             _, g = hb.residual(np.zeros(shape), r, w, contact)
@@ -218,8 +219,9 @@ class _Hill:
 def _gmres(matvec, precondition, b, x0, tol, max_iter):
     """Right-preconditioned GMRES for ``A x = b`` from ``x0``: ``(x, iterations)``, x None
     when ``|b - A x| <= tol |x|`` is not reached in ``max_iter`` iterations (Saad,
-    *Iterative Methods for Sparse Linear Systems*, alg. 9.5: Givens rotations, classical
-    Gram-Schmidt applied twice)."""
+    *Iterative Methods for Sparse Linear Systems*, alg. 9.6, flexible GMRES: the
+    preconditioned vectors are kept, so the preconditioner may be inexact, e.g. single
+    precision; Givens rotations, classical Gram-Schmidt applied twice)."""
     r0 = b - matvec(x0)
     beta = np.linalg.norm(r0)
     scale = max(np.linalg.norm(x0), np.linalg.norm(b), 1e-300)

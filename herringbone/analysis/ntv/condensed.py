@@ -29,7 +29,7 @@ so this costs iterations, never accuracy.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dgetrf, dgetrs
+from scipy.linalg.lapack import dgetrf, dgetrs, sgetrs
 
 CONTACT_TOL = 1e-2  # |g - g_contact| / max k_j at every sample: the mesh is condensed
 NEAR_EXACT = 1e-3  # condensed meshes this close: the condensed matrix is the Newton matrix
@@ -44,15 +44,28 @@ def _lu(a: np.ndarray) -> tuple:
 
 
 class DenseFactor:
-    """LU factors of a full Newton matrix; ``solve(rhs)`` (n,) -> (n,)."""
+    """LU factors of a full Newton matrix; ``solve(rhs)`` (n,) -> (n,).
+
+    ``precondition(rhs)`` applies the same factors rounded to single precision (half the
+    memory traffic of the triangular solves, which are memory-bound): for a preconditioner
+    from an earlier point (a few percent off the matrix) the rounding (1e-7) is immaterial,
+    and the flexible GMRES of the sweep (:func:`~herringbone.analysis.ntv.chord._gmres`)
+    judges convergence on the true double-precision residual.
+    """
 
     condensed = False
 
     def __init__(self, a: np.ndarray):
         self.lu = _lu(a)
+        self._single = None
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         return dgetrs(*self.lu, rhs)[0]
+
+    def precondition(self, rhs: np.ndarray) -> np.ndarray:
+        if self._single is None:
+            self._single = self.lu[0].astype(np.float32)
+        return sgetrs(self._single, self.lu[1], rhs.astype(np.float32))[0].astype(float)
 
 
 def contact_deviation(g: tuple, k: np.ndarray, kbar: np.ndarray) -> np.ndarray:
@@ -137,6 +150,9 @@ class CondensedFactor:
     ones, at the separating meshes' current derivatives ``g_u, g_v`` (time, mesh)."""
 
     condensed = True
+
+    def precondition(self, rhs: np.ndarray) -> np.ndarray:
+        return self.solve(rhs)
 
     def __init__(self, hb, cond: Condensation, g: tuple, w: float, deviation: float = 0.0):
         self.cond, self.nm = cond, hb.system.kbar.size
