@@ -12,7 +12,8 @@ consecutive points of the same grid (continuing from point to point as published
 from the static state), its time per point is extrapolated to 200 points, and the two
 methods are compared on those points. The dissertation's BDF instead runs a fixed 500 mesh
 periods per point: that figure is extrapolated from the measured time per period.
-BLAS runs single-threaded (``OPENBLAS_NUM_THREADS=1`` is set before numpy loads).
+BLAS runs single-threaded (``OPENBLAS_NUM_THREADS=1`` is set before numpy loads). On a
+shared machine the CPU-time line (``time.process_time``) is the steadier comparison.
 """
 
 from __future__ import annotations
@@ -72,9 +73,10 @@ def main() -> None:
     print(f"hb with the default checks (separated points refined, Floquet): {t_checked:.2f} s")
 
     sub = f[args.start : args.start + args.bdf_points]
-    stamps = [time.perf_counter()]
+    stamps, bdf_cpu = [time.perf_counter()], time.process_time()
     ref = ntv_response(model, sub, mesh_model="II", method="bdf",
                        progress=lambda done, total: stamps.append(time.perf_counter()))
+    bdf_cpu = time.process_time() - bdf_cpu
     per = np.diff(stamps)
     t_bdf = stamps[-1] - stamps[0]
     rd = ref.dataset
@@ -93,6 +95,9 @@ def main() -> None:
         err = np.abs(a - b).max() / np.abs(b).max()
         print(f"{name}: max |hb - bdf| / max bdf = {err:.2e}")
     print(f"speed-up (extrapolated): {200 * per_point / t_fast:.0f}x")
+    # CPU time: less sensitive to the other jobs of a shared machine than wall time.
+    print(f"speed-up in CPU time (extrapolated): bdf {bdf_cpu:.1f} s for {sub.size} points, "
+          f"hb best {min(cpu):.2f} s for 200: {200 * bdf_cpu / sub.size / min(cpu):.0f}x")
     per_period = t_bdf / max(int(rd["iterations"].values.sum()), 1)
     fixed = 200 * FIXED_PERIODS * per_period
     print(f"bdf, fixed {FIXED_PERIODS} periods per point (as published), extrapolated from "
