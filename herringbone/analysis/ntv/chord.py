@@ -11,9 +11,13 @@ linear algebra is cheaper, so every point equals the reference to the Newton tol
   Convergence is judged on the true residual, so a stale matrix costs iterations, never
   accuracy;
 * **points in contact** (no mesh separates, the linear time-varying / Hill problem
-  ``J x = b``): GMRES right-preconditioned by the kept factors of an earlier point's ``J``,
-  from the secant extrapolation of the previous solutions, to ``LINEAR_TOL``; a point
-  that needs many iterations has its own ``J`` factorised for the next ones;
+  ``J x = b``): flexible GMRES right-preconditioned by the kept factors of an earlier
+  point's ``J`` (applied in single precision), from the quadratic extrapolation of the
+  previous solutions, to ``LINEAR_TOL``; a point that needs many iterations has its own
+  ``J`` factorised for the next ones;
+* **separated points**: the meshes that stay in contact are condensed out of the Newton
+  matrix (:mod:`~herringbone.analysis.ntv.condensed`), and a retry with twice the
+  harmonics starts its homotopy from the first stage of the failed one;
 * **receptances** by the pole-residue form
   (:class:`~herringbone.analysis.ntv.poles.PoleReceptance`): the dense ``R_l`` of a point
   from one (mesh x pole x mesh) product per order instead of block solves, element forces
@@ -71,10 +75,10 @@ class Chord:
         self.factor = None
         self.factorizations = 0
         self.steps = 0
-        self._history = []  # the last two linear solutions: the next start by a secant
+        self._history = []  # the last three linear solutions: the next start, extrapolated
         self._condensation = None  # the per-point part of the condensed Newton matrices
         self._exact = None  # the receptance at which condensed steps were too slow
-        self.solved = []  # (eps, x) of the converged Newton solves, see newton()
+        self.most_smoothed = None  # (eps, x) of the most smoothed converged solve, newton()
 
     def _refactor(self, g, r, w) -> None:
         """Factorise the Newton matrix at the sampled derivatives ``g``: with the meshes
@@ -145,18 +149,19 @@ class Chord:
             self.steps += 1
 
     def newton(self, x, r, w, eps, max_iter=None):
-        """As :meth:`HarmonicBalance.newton`: (x, converged, iterations); a converged
-        ``x`` is logged in ``solved`` as ``(eps, x)`` (the caller empties the log)."""
+        """As :meth:`HarmonicBalance.newton`: (x, converged, iterations); the converged
+        solve of the largest ``eps`` since the caller last reset ``most_smoothed`` to None
+        is kept there as ``(eps, x)``."""
         x, ok, its = self.iterate(x, r, w, eps=eps, max_iter=max_iter)
-        if ok:
-            self.solved.append((eps, x))
+        if ok and (self.most_smoothed is None or eps > self.most_smoothed[0]):
+            self.most_smoothed = (eps, x)
         return x, ok, its
 
     def solve_linear(self, r, w) -> HbPoint:
         """The linear time-varying solution (full contact) of ``J x = b``.
 
         GMRES (right-preconditioned by the kept LU factors of an earlier point's ``J``,
-        restarted from the secant extrapolation of the last two solutions), to
+        started from the quadratic extrapolation of the last three solutions), to
         ``LINEAR_TOL``; when it needs more than ``GMRES_REFACTOR`` iterations, ``J`` of
         this point is factorised for the next points, and without convergence in
         ``GMRES_MAX`` the point is solved with that factorisation directly.
@@ -304,7 +309,7 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
                 if previous is not None:
                     point = solvers[count].solve_nonlinear(r, w, previous, continued=True)
                 if point is None or not point.converged:
-                    solvers[count].chord.solved = []
+                    solvers[count].chord.most_smoothed = None
                     point = solvers[count].solve_nonlinear(r, w, start)
                     if not point.converged and start is not full_contact.coefficients:
                         # As the reference: the homotopy from the full-contact solution.
@@ -336,7 +341,6 @@ def _first_stage(hb: HarmonicBalance, default: np.ndarray) -> np.ndarray:
     stages continue from it as in the reference, and a retry that fails from there runs
     again from the full-contact solution.
     """
-    if not hb.chord.solved:
+    if hb.chord.most_smoothed is None:
         return default
-    _, x = max(hb.chord.solved, key=lambda ex: ex[0])
-    return hb.basis.to_complex(x)
+    return hb.basis.to_complex(hb.chord.most_smoothed[1])
