@@ -179,20 +179,23 @@ def model_groups(modal) -> ModelGroups:
     """Collapse a :class:`~herringbone.results.modal.ModalResult` into distinct frequencies."""
     ds = modal.dataset
     omega2 = ds["omega"].values ** 2
+    # Plain arrays once: indexing the dataset inside the loops costs more than the pairing.
+    all_family, all_symmetry = ds["family"].values, ds["symmetry"].values
+    all_energy = ds["energy"].values  # (mode, category)
     elastic = np.flatnonzero(modal.elastic)
     members = []
     for g in clusters(omega2[elastic]):
         idx = elastic[g]
         # A cluster may hold coincident modes of different classes: split by class.
-        keys = [(ds["family"].values[i], ds["symmetry"].values[i]) for i in idx]
+        keys = [(all_family[i], all_symmetry[i]) for i in idx]
         for key in dict.fromkeys(keys):
             members.append(np.array([i for i, k in zip(idx, keys, strict=True) if k == key]))
     members.sort(key=lambda m: m[0])
     first = np.array([m[0] for m in members])
-    energy = {str(c): np.array([ds["energy"].values[m, j].mean() for m in members])
+    energy = {str(c): np.array([all_energy[m, j].mean() for m in members])
               for j, c in enumerate(ds["category"].values)}
-    family = ds["family"].values[first].astype(str)
-    symmetry = ds["symmetry"].values[first].astype(str)
+    family = all_family[first].astype(str)
+    symmetry = all_symmetry[first].astype(str)
     rank = np.zeros(len(first), dtype=int)
     seen: dict[tuple, int] = {}
     for g, key in enumerate(zip(family, symmetry, strict=True)):
