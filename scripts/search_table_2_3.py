@@ -3,8 +3,9 @@
 Usage::
 
     OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python scripts/search_table_2_3.py \
-        [--seeds 1 2 3] [--popsize 6] [--maxiter 25] [--drop-popsize 4] [--drop-maxiter 8] \
+        [--seeds 1 2 3] [--popsize 5] [--maxiter 20] [--drop-popsize 3] [--drop-maxiter 8] \
         [--json out.json]
+    python scripts/search_table_2_3.py --reach 1902 3166 8398 8852   # each mode alone
 
 Every parameter of ``example:sondkar2012`` that the dissertation does not give (``UNKNOWNS``:
 inertias, axial and torsional supports, bearing axial and tangential stiffness, the carrier's
@@ -20,8 +21,11 @@ face width and gap whose connecting structure outweighs the member) scores 0 for
 Printed: per seed the best exact count (``|r| <= 3 %``) and its parameters, which parameters
 sit within 1 % of a bound, which modes are matched; then, for each published mode dropped in
 turn, the best count over the other 14 (a shorter search per dropped mode, started from the
-best points found so far). One evaluation is one eigen solution of the 126-DOF model (about
-40 ms on one core with pairing); the defaults take about 25 000 evaluations.
+best points found so far). ``--reach F ...`` instead searches, for each published mode alone,
+the closest model mode of its family and energy signature anywhere in the box. One
+evaluation is one eigen solution of the 126-DOF model with its pairing (about 40 ms on one
+core); the defaults take 17 280 evaluations (3 x 2 520, then 15 x 648), 40 minutes on the
+busy shared 2-core machine; ``--reach`` 648 per mode.
 """
 
 from __future__ import annotations
@@ -79,7 +83,8 @@ UNKNOWNS = (
     ("planet.bearing.axial", 2.0e7, 5.0e8, "log",
      "a fifth of to five times the given radial 100 N/um"),
     ("planet.bearing.tangential", 5.0e7, 2.0e8, "log",
-     "half to twice the radial (rolling bearings are nearly isotropic)"),
+     "Table 2.1 gives one in-plane value; a loaded rolling bearing is stiffer along its "
+     "load (here tangential): half to twice the radial, wider than that on purpose"),
     ("sun.support.torsional", 0.0, 5.0e6, "lin",
      "free input to a short stiff input shaft (100 mm x 100 mm steel: 8e6 N m/rad)"),
     ("ring.support.torsional", 0.0, 5.0e7, "lin",
@@ -255,6 +260,61 @@ def search(base, measured, seed, popsize, maxiter, init_points=(), label=""):
     return objective
 
 
+def nearest_admissible(groups, measured: MeasuredModes, i: int) -> tuple[float, float]:
+    """Closest model mode to published row ``i`` of its family: (log ratio, energy distance)
+    minimising ``(log ratio / 3 %)^2 + (energy excess over the 0.15 tolerance / 0.05)^2``."""
+    from herringbone.analysis.measured import ENERGY_TOLERANCE, _energy_distance
+
+    best = (math.inf, math.inf, math.inf)
+    for g in range(len(groups.modes)):
+        if measured.family[i] is not None and groups.family[g] != measured.family[i]:
+            continue
+        lr = math.log(groups.frequency_hz[g] / measured.frequency_hz[i])
+        ed = _energy_distance(measured, i, groups, g)
+        score = (lr / WITHIN) ** 2 + (max(0.0, ed - ENERGY_TOLERANCE) / 0.05) ** 2
+        best = min(best, (score, lr, ed))
+    return best[1], best[2]
+
+
+def reach(base, measured: MeasuredModes, i: int, seed: int, popsize: int, maxiter: int,
+          init_points=()) -> dict:
+    """Can any point of the box put a mode of row ``i``'s family and energy signature
+    within 3 % of it, regardless of the other rows? A DE on the nearest such mode alone."""
+    from herringbone.analysis.measured import ENERGY_TOLERANCE, model_groups
+
+    found: list[tuple[float, float, np.ndarray]] = []
+
+    def objective(u):
+        try:
+            gs = with_values(base, values_at(base, u))
+            groups = model_groups(modal_analysis(build_model(gs)))
+        except ConfigError:
+            return 1e6
+        lr, ed = nearest_admissible(groups, measured, i)
+        found.append((lr, ed, np.array(u)))
+        return (lr / WITHIN) ** 2 + (max(0.0, ed - ENERGY_TOLERANCE) / 0.05) ** 2
+
+    n = len(UNKNOWNS)
+    init = qmc.LatinHypercube(d=n, seed=seed).random(popsize * n)
+    for k, p in enumerate(list(init_points)[:popsize * n // 4]):
+        init[k] = p
+    scipy.optimize.differential_evolution(
+        objective, [(0.0, 1.0)] * n, seed=seed, popsize=popsize, maxiter=maxiter, init=init,
+        polish=False, tol=0.0, atol=0.0, mutation=(0.5, 1.0), recombination=0.7)
+    admissible = [(abs(lr), lr, ed, u) for lr, ed, u in found if ed <= ENERGY_TOLERANCE]
+    closest = min(found, key=lambda t: abs(t[0]))
+    out = {"published_hz": float(measured.frequency_hz[i]), "evaluations": len(found),
+           "closest_any_signature_percent": 100 * math.expm1(closest[0]),
+           "closest_any_signature_energy_distance": closest[1]}
+    if admissible:
+        _, lr, ed, u = min(admissible, key=lambda t: t[0])
+        out.update(closest_percent=100 * math.expm1(lr), energy_distance=ed,
+                   unknowns=_raw(u))
+    else:
+        out.update(closest_percent=None, energy_distance=None, unknowns=None)
+    return out
+
+
 def describe(base, u: np.ndarray, r: np.ndarray, measured: MeasuredModes) -> dict:
     """Unknowns, config values, bound flags and per-mode residuals of one point."""
     at_bound = {p: ("low" if x <= AT_BOUND else "high") for (p, *_), x in zip(UNKNOWNS, u,
@@ -289,6 +349,11 @@ def main(argv=None) -> None:
     ap.add_argument("--maxiter", type=int, default=20, help="DE generations per seed")
     ap.add_argument("--drop-popsize", type=int, default=3)
     ap.add_argument("--drop-maxiter", type=int, default=8, help="0: skip the drop-one runs")
+    ap.add_argument("--reach", type=float, nargs="*", default=[],
+                    help="published frequencies (Hz) to test alone: the closest mode of "
+                         "their family and energy signature anywhere in the box")
+    ap.add_argument("--reach-popsize", type=int, default=3)
+    ap.add_argument("--reach-maxiter", type=int, default=8)
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")  # the rigid-body notes of torsionally free members
@@ -297,6 +362,24 @@ def main(argv=None) -> None:
     # Known points join the initial population: the shipped examples' unknowns.
     known = [scaled(base, load_gear_set(name))
              for name in (BASE, "example:sondkar2012_calibrated")]
+    if args.reach:
+        results_reach = {}
+        for f in args.reach:
+            i = int(np.argmin(np.abs(measured.frequency_hz - f)))
+            d = reach(base, measured, i, 200 + i, args.reach_popsize, args.reach_maxiter, known)
+            results_reach[f"{measured.frequency_hz[i]:.0f}"] = d
+            near = ("none of its signature" if d["closest_percent"] is None
+                    else f"{d['closest_percent']:+.2f} % (energy distance "
+                         f"{d['energy_distance']:.2f})")
+            print(f"reach {measured.frequency_hz[i]:7.0f} Hz {measured.family[i]}: closest of "
+                  f"its signature {near}; closest of its family, any signature "
+                  f"{d['closest_any_signature_percent']:+.2f} % (energy distance "
+                  f"{d['closest_any_signature_energy_distance']:.2f}); "
+                  f"{d['evaluations']} evaluations", flush=True)
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as fh:
+                json.dump({"reach": results_reach}, fh, indent=1, allow_nan=False, default=str)
+        return
     results: dict = {"unknowns": [{"path": p, "low": lo, "high": hi, "scale": s, "reason": why}
                                   for p, lo, hi, s, why in UNKNOWNS],
                      "settings": vars(args), "seeds": {}, "drop_one": {}}
