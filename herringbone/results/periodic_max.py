@@ -42,7 +42,7 @@ DELTA = (2 * np.pi / SAMPLES_PER_HARMONIC) ** 2 / 8  # sampling error bound, rel
 # max|x|: the competing-lobe test adds this much (relative) to its bound.
 SAMPLE_ROUND_OFF = 1e-5
 CHUNK_VALUES = 1 << 17  # samples per chunk (512 KiB of float32 and as much int32: in L2)
-QUANTA = 256  # tabulated phases per sample spacing (rounding the vertex moves it <= h / 512)
+QUANTA = 64  # tabulated phases per sample spacing (rounding the vertex moves it <= h / 128)
 TAYLOR_ORDER = 8  # degree K of the local polynomial
 # Model range: (l_max |e|)^9 / 9! <= 3e-17 for l_max |e| <= 0.06 (the vertex is ~0.02 off).
 MODEL_RANGE = 0.06
@@ -50,7 +50,7 @@ STEP_TOL = 1e-4  # l_max |Newton step| below which the stationary value is exact
 NEWTON_STEPS = 80  # at most, in the fallback
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=8)
 def _tables(harmonics: tuple, n: int):
     """Sampling bases, fine phase tables and Taylor operators of one harmonic set.
 
