@@ -133,21 +133,24 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         n_live = int(live.sum())
         w = 2 * np.pi * order * f[:, None]  # (mesh_frequency, 1)
         wv, zv = omega[live], zeta[live]
-        # eta = P / d, d = w_v^2 - W^2 + 2 i zeta w_v W: with 1 / d = A - i B the per-mode P
-        # folds into the operator, so one real product of the (A, -B) pairs (the float view
-        # of 1 / d; numpy's complex reciprocal is three times faster than A, B by real
-        # arithmetic) with the weights gives the (re, im) pairs of Phi eta (complex layout).
-        d = np.empty((f.size, n_live), dtype=complex)  # (mesh_frequency, mode)
-        np.subtract(wv**2, w**2, out=d.real)
-        np.multiply(2 * zv * wv, w, out=d.imag)
-        ab = np.reciprocal(d, out=d).view(float)  # (mesh_frequency, 2 mode): A, -B
+        # eta = P / d, d = w_v^2 - W^2 + 2 i zeta w_v W: with 1 / d = A - i B
+        # (A = Re d / |d|^2, B = Im d / |d|^2) the per-mode P folds into the operator, so one
+        # real product [A B] @ weights gives the (re, im) pairs of Phi eta (complex layout).
+        d_re = wv**2 - w**2  # (mesh_frequency, mode)
+        d_im = (2 * zv * wv) * w
+        g = d_re * d_re
+        g += d_im * d_im
+        np.reciprocal(g, out=g)
+        ab = np.empty((f.size, 2 * n_live))
+        np.multiply(d_re, g, out=ab[:, :n_live])
+        np.multiply(d_im, g, out=ab[:, n_live:])
         p_re, p_im = forcing[i, live].real[:, None], forcing[i, live].imag[:, None]
         op = ops[:, live].T  # (live mode, mesh + row), real
-        weights = np.empty((n_live, 2, n_out, 2))  # rows (A, -B) per mode; columns (re, im)
-        weights[:, 0, :, 0] = p_re * op
-        weights[:, 0, :, 1] = p_im * op
-        weights[:, 1, :, 0] = -p_im * op
-        weights[:, 1, :, 1] = p_re * op
+        weights = np.empty((2 * n_live, n_out, 2))  # rows (A, B); columns (re, im) pairs
+        weights[:n_live, :, 0] = p_re * op
+        weights[:n_live, :, 1] = p_im * op
+        weights[n_live:, :, 0] = p_im * op
+        weights[n_live:, :, 1] = -p_re * op
         out[:, i] = (ab @ weights.reshape(2 * n_live, 2 * n_out)).view(complex)
     n_mesh = phi.shape[0]
     deflection = out[..., :n_mesh] - E
