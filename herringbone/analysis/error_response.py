@@ -33,6 +33,7 @@ A housing sensor reads the fixed member's support force (x and y).
 from __future__ import annotations
 
 import math
+import numbers
 from collections import OrderedDict
 from fractions import Fraction
 
@@ -336,8 +337,10 @@ def _ntv(model, system, dyn, h, kappa, f, torque, harmonics, static, progress, g
     from herringbone.analysis.error_periodic import DEFAULT_HARMONICS
 
     count = DEFAULT_HARMONICS if harmonics is None else harmonics
-    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= 32:
+    if isinstance(count, bool) or not isinstance(count, numbers.Integral) \
+            or not 1 <= count <= 32:
         raise ConfigError("harmonics", f"must be an integer 1..32, got {harmonics!r}")
+    count = int(count)  # numpy integers too
     mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
     problem = periodic_problem(model, system, h, mu, kappa, torque, count)
     with np.errstate(all="ignore"):

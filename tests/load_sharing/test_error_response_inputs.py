@@ -54,3 +54,20 @@ def test_a_non_positive_torque_names_the_flag(torque, capsys):
                  "--torque", torque]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("error: --torque:") and "> 0" in err[-1]
+
+
+def test_a_numpy_integer_harmonic_count_is_an_integer():
+    """harmonics=np.int64(1) (from a sweep over arrays) was refused as 'not an integer'."""
+    import numpy as np
+
+    gs = variant({"errors": {"planets": [{"planet": 1, "runout": "5 um"}]}})
+    ds = error_response(gs, [1000.0], mesh_model="ntv", harmonics=np.int64(1),
+                        torque=667.0).dataset
+    assert int(ds.attrs["harmonics"]) == 1 and bool(ds["converged"].values[0])
+
+
+@pytest.mark.parametrize("harmonics", [0, 33, 2.0, True, "4"])
+def test_a_bad_harmonic_count_is_one_line(harmonics):
+    with pytest.raises(ConfigError, match="harmonics"):
+        error_response(variant({"errors": {"planets": [{"planet": 1, "runout": "5 um"}]}}),
+                       [1000.0], mesh_model="ntv", harmonics=harmonics, torque=667.0)
