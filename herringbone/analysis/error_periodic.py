@@ -112,10 +112,11 @@ def check_size(period: int, harmonics: int, periods: dict[str, int]) -> None:
     if harmonics * period <= MAX_LINES:
         return
     why = ", ".join(f"{name} (Z = {z})" for name, z in periods.items())
+    fewer = "" if period > MAX_LINES else f"lower --harmonics (at most {MAX_LINES // period}), "
     raise ConfigError(
         "errors", f"the turning errors of {why} repeat every {period} mesh cycles: "
         f"{harmonics} x {period} harmonics exceed the limit {MAX_LINES} of the ntv solve; "
-        "keep fewer members with turning errors, lower --harmonics, or use --mesh-model ltv "
+        f"keep fewer members with turning errors, {fewer}or use --mesh-model ltv "
         "(superposition)")
 
 

@@ -71,3 +71,20 @@ def test_a_bad_harmonic_count_is_one_line(harmonics):
     with pytest.raises(ConfigError, match="harmonics"):
         error_response(variant({"errors": {"planets": [{"planet": 1, "runout": "5 um"}]}}),
                        [1000.0], mesh_model="ntv", harmonics=harmonics, torque=667.0)
+
+
+def test_the_period_refusal_offers_only_remedies_that_work(capsys):
+    """Sun + planet runout (L = 1833) at --harmonics 32: at most 21 harmonics fit; sun, planet
+    and ring (L = 229125): no harmonic count fits, so lowering it is not offered."""
+    from herringbone.cli import main
+
+    assert main(["error-response", "example:sondkar2012_runout", "--mesh-model", "ntv",
+                 "--harmonics", "32"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "planet1 runout" in err and "sun_runout" in err and "at most 21" in err
+    gs = variant({"errors": {"sun_runout": "5 um", "ring_runout": "5 um",
+                             "planets": [{"planet": 1, "runout": "5 um"}]}})
+    with pytest.raises(ConfigError) as exc:
+        error_response(gs, [1000.0], mesh_model="ntv", harmonics=1, torque=667.0)
+    assert "229125" in str(exc.value) and "--harmonics" not in str(exc.value)
+    assert "ring_runout" in str(exc.value)
