@@ -88,3 +88,31 @@ def test_the_period_refusal_offers_only_remedies_that_work(capsys):
         error_response(gs, [1000.0], mesh_model="ntv", harmonics=1, torque=667.0)
     assert "229125" in str(exc.value) and "--harmonics" not in str(exc.value)
     assert "ring_runout" in str(exc.value)
+
+
+@pytest.mark.slow
+def test_an_integration_stopped_by_its_cap_is_not_converged(monkeypatch, capsys, tmp_path):
+    """A separated point whose time integration is capped (here at 2 periods, where its
+    periodicity cannot be measured) is reported converged = false in the JSON, with the CLI's
+    warning line, never as a solution (15 s: slow)."""
+    import json
+
+    import herringbone.analysis.error_time as error_time
+    from herringbone.cli import main
+    from tests.load_sharing.test_error_ntv_independent import SPUR
+
+    monkeypatch.setattr(error_time, "MAX_PERIODS", 2)
+    config = tmp_path / "spur.toml"
+    config.write_text(_toml(SPUR))
+    out = tmp_path / "r.json"
+    assert main(["error-response", str(config), "--mesh-model", "ntv", "--mesh-freq", "1000",
+                 "--torque", "100", "--format", "json", "--out", str(out)]) == 0
+    assert "did not converge" in capsys.readouterr().err
+    result = json.loads(out.read_text())
+    assert result["method"] == ["time integration"] and result["converged"] == [False]
+
+
+def _toml(data: dict) -> str:
+    import tomli_w
+
+    return 'extends = "example:sondkar2012"\n' + tomli_w.dumps(data)
