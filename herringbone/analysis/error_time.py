@@ -88,6 +88,12 @@ class NewmarkSolver:
         # stiffest mode is resolved to OMEGA_DT (the trapezoidal rule is only neutrally stable
         # for the stiff modes, and the contact switching pumps them if they are not resolved)
         w_max = float(np.sqrt(receptance.omega2.max()))
+        # a period too long to integrate three times (a low mesh frequency: inf at ~0 Hz) is
+        # refused before anything is allocated (the caller keeps the harmonic balance)
+        self.feasible = 3 * max(REFINE * problem.n_time, w_max * period_s / OMEGA_DT) \
+            <= MAX_STEPS
+        if not self.feasible:
+            return
         refine = max(REFINE, math.ceil(w_max * period_s / OMEGA_DT / problem.n_time))
         self.n_time = problem.n_time * refine
         self.refine = refine

@@ -116,3 +116,17 @@ def _toml(data: dict) -> str:
     import tomli_w
 
     return 'extends = "example:sondkar2012"\n' + tomli_w.dumps(data)
+
+
+@pytest.mark.parametrize("f_mesh", [1e-3, 1e-320])
+def test_a_period_too_long_to_integrate_allocates_nothing(f_mesh):
+    """At a low mesh frequency the Newmark step count of one period is astronomic: the
+    integrator says infeasible before allocating its samples (it raised MemoryError, a
+    traceback from the CLI for a separated long-period point at 10 Hz; OverflowError at
+    1e-320 Hz)."""
+    from herringbone.analysis.error_time import NewmarkSolver
+    from tests.load_sharing.test_error_time import _planet_runout
+
+    _, _, problem, rec, _ = _planet_runout("20 um")
+    assert not NewmarkSolver(problem, rec, f_mesh).feasible
+    assert NewmarkSolver(problem, rec, 1000.0).feasible
