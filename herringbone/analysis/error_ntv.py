@@ -117,6 +117,8 @@ def _fallback(problem, solver, state, receptance, freq):
         return state, "harmonic balance", math.nan
     integrator = NewmarkSolver(problem, receptance, freq)
     if not integrator.feasible:  # the period is too long to integrate three times
+        if state.iterations == 0 and problem.n_time <= LONG_PERIOD_SAMPLES:  # a start only:
+            state = solver.solve(state.deflection)  # the harmonic balance is all there is
         return state, "harmonic balance", math.nan
     timed = integrator.integrate(state.drive)
     if problem.n_time > LONG_PERIOD_SAMPLES:  # Newton at this size stalls: keep the integration
