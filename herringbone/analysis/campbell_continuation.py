@@ -7,14 +7,17 @@ eigenvectors ``x_k`` with ``H x_k = -omega_k x_k``; their conjugates carry ``+om
 
 The first speed is a full block solve
 (:func:`~herringbone.analysis.campbell_sweep.solve_speed`, degenerate pairs split as in the
-reference). At every later speed the branch vectors ``X`` of the previous speeds are
-extrapolated linearly, orthonormalised, and refined by perturbation iterations in their own
-basis: with ``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order
-corrections ``x_k += sum_j B_jk / (mu_k - mu_j) x_j + N_jk / (mu_k - omega_j) conj(x_j)``
-converge quadratically, and the eigenvalue is the Rayleigh quotient plus its second-order
-term. A step is accepted when that second-order term is below ``EIG_RTOL`` and the vector
-correction below ``VEC_TOL``. This is a Rayleigh-quotient (inverse-iteration-like) refinement
-done for all branches at once with matrix products instead of one factorisation per branch.
+reference). At every later speed the branch vectors ``X`` of the previous three speeds are
+extrapolated quadratically (in ``x`` itself: ``L^T(W)`` is smooth in ``W``, so no change of
+frame per speed), orthonormalised (unit columns, then one Newton-Schulz step) and refined
+by perturbation iterations in their own basis, all in real arithmetic: with
+``B = X^H H X`` and ``N = X^T H X`` (coupling to the conjugates) the first-order corrections
+``x_k += sum_j B_jk / (mu_k - mu_j) x_j + N_jk / (mu_k - omega_j) conj(x_j)`` converge
+quadratically, and the eigenvalue is the Rayleigh quotient plus its second-order term.
+A step is accepted when that second-order term is below ``EIG_RTOL`` and the vector
+correction below ``VEC_TOL``. This is a Rayleigh-quotient (inverse-iteration-like)
+refinement done for all branches at once with matrix products instead of one factorisation
+per branch.
 
 Gap test: where a coupling is not small against its frequency gap
 (``|B_jk| > GAP_RATIO |omega_j - omega_k|``), the branches come close (a crossing or a
@@ -25,9 +28,12 @@ frequency predictor). A step that does not converge in ``MAX_ITER`` iterations i
 full and assigned the same way. Exactly degenerate pairs that do not split (couplings at
 round-off, ``COUPLING_FLOOR``) keep their vectors, as the tracker's cluster alignment does.
 
-All blocks are advanced together: each is padded to the largest block with decoupled modes
-above its spectrum (exact eigenvectors, zero couplings, dropped from the results) and the
-iterations run on stacked arrays, so the Python overhead is paid once per speed.
+The slopes (``eta = eta' / (i omega)`` of each eigenvector with a turning carrier, so no
+solve with ``L^T``) and the MAC of consecutive speeds are taken per speed on the stacked
+blocks, while they are in cache. All blocks are advanced together: each is padded to the
+largest block with decoupled modes above its spectrum (exact eigenvectors, zero couplings,
+dropped from the results) and the iterations run on stacked arrays, so the Python overhead
+is paid once per speed.
 
 A turning carrier whose ``K(W)`` is not positive definite somewhere in the sweep (divergence)
 and the damped problem are not Hermitian: such blocks come back ``None`` and the caller uses
@@ -50,6 +56,7 @@ EIG_RTOL = 1e-9  # accepted second-order eigenvalue term, relative to the freque
 #                   third-order rest is about VEC_TOL times smaller)
 VEC_TOL = 1e-4  # accepted first-order vector correction (the result is then ~VEC_TOL^2)
 MAX_ITER = 8
+ORTHO_TOL = 1e-13  # accepted departure from orthonormality (relative round-off of B)
 
 
 def _swap(a: np.ndarray) -> np.ndarray:
@@ -73,14 +80,14 @@ class _Stack:
     modes sit above the block's spectrum, uncoupled.
     """
 
-    def __init__(self, basis: ModalBasis, indices: list[int], speeds: np.ndarray):
+    def __init__(self, basis: ModalBasis, indices: list[int], factors: list):
         self.indices = indices
         self.sizes = [basis.blocks[i].size for i in indices]
         nb, size = len(indices), max(self.sizes)
         self.size = size
         self.om = np.empty((nb, size))
         self.g = np.zeros((nb, size, size))
-        k2 = np.zeros((nb, size, size))
+        self.k2 = k2 = np.zeros((nb, size, size))
         for j, i in enumerate(indices):
             b = basis.blocks[i]
             m = b.size
@@ -88,16 +95,18 @@ class _Stack:
             self.om[j, m:] = basis.omega[b].max() * (1.5 + 0.01 * np.arange(size - m))
             self.g[j, :m, :m] = basis.g[np.ix_(b, b)]
             k2[j, :m, :m] = basis.k2[np.ix_(b, b)]
-        self.lt = self.lt_inv = None
-        if basis.turning:  # L^T(W) and its inverse at every speed, (step, block, M, M)
-            k = np.eye(size) * self.om[None, :, None, :] ** 2 + (
-                speeds[:, None, None, None] ** 2 * k2[None])
-            self.lt = _swap(np.linalg.cholesky(k))
-            self.lt_inv = np.linalg.inv(self.lt)
+        self.lt = None
+        if basis.turning:  # L^T(W) at every speed, (step, block, M, M)
+            self.lt = np.zeros((factors[0].shape[0], nb, size, size))
+            for j, f in enumerate(factors):
+                m = self.sizes[j]
+                self.lt[:, j, :m, :m] = f
+                self.lt[:, j, np.arange(m, size), np.arange(m, size)] = self.om[j, m:]
+        self.g_t = _swap(self.g).copy()
 
     def frame(self, s: int, j=slice(None)):
-        """``(L^T, L^-T)`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
-        return None if self.lt is None else (self.lt[s, j], self.lt_inv[s, j])
+        """``L^T`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
+        return None if self.lt is None else self.lt[s, j]
 
     def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
         """``S(W) [a b]`` for real ``ab`` (block, 2 M, k), using the structure of ``S``."""
@@ -107,20 +116,21 @@ class _Stack:
         if lt is None:
             om = self.om[:, :, None]
             return np.concatenate([om * bot, -om * top - gyro], axis=1)
-        return np.concatenate([lt[0] @ bot, -(_swap(lt[0]) @ top) - gyro], axis=1)
+        return np.concatenate([lt @ bot, -(_swap(lt) @ top) - gyro], axis=1)
 
     def to_x(self, y: np.ndarray, lt) -> np.ndarray:
         """Rest energy coordinates ``[Omega eta; eta']`` (block, 2 M, k) to ``x``."""
         if lt is None:
             return y
         n = self.size
-        return np.concatenate([lt[0] @ (y[:, :n] / self.om[:, :, None]), y[:, n:]], axis=1)
+        return np.concatenate([lt @ (y[:, :n] / self.om[:, :, None]), y[:, n:]], axis=1)
 
     def to_rest(self, x: np.ndarray, lt, j=slice(None)) -> np.ndarray:
         """``x`` (block, 2 M, k) to unit vectors in the rest energy coordinates."""
         if lt is not None:
             n = self.size
-            x = np.concatenate([self.om[j, :, None] * (lt[1] @ x[:, :n]), x[:, n:]], axis=1)
+            top = self.om[j, :, None] * np.linalg.solve(lt, x[:, :n])
+            x = np.concatenate([top, x[:, n:]], axis=1)
         return x / np.linalg.norm(x, axis=1, keepdims=True)
 
     def pad(self, j: int, y: np.ndarray) -> np.ndarray:
@@ -144,17 +154,23 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     That is ``sqrt 2 ab`` orthogonal. Newton-Schulz steps ``ab (3/2 - ab^T ab)`` (products
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
-    eye = np.eye(ab.shape[-1])
+    m = ab.shape[-1] // 2
+    eye = np.eye(2 * m)
     gram = _swap(ab) @ ab
+    d = gram.diagonal(axis1=-2, axis2=-1)
+    scale = 1.0 / np.sqrt(d[..., :m] + d[..., m:])  # 1 / |x_k|: unit columns first
+    scale = np.concatenate([scale, scale], axis=-1)
+    ab = ab * scale[..., None, :]
+    gram *= scale[..., :, None] * scale[..., None, :]
     err = np.abs(2.0 * gram - eye).max()
     if err > 1e-2:
         return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
-    while True:
+    while err > ORTHO_TOL:
         ab = ab @ (1.5 * eye - gram)
-        err = err * err
-        if err < 1e-15:
-            return ab
-        gram = _swap(ab) @ ab
+        err = err * err  # the step leaves about 3/4 err^2
+        if err > ORTHO_TOL:
+            gram = _swap(ab) @ ab
+    return ab
 
 
 def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
@@ -166,9 +182,13 @@ def _assign(prev_rest, new_rest, f_new, f_pred) -> np.ndarray:
     return cols[np.argsort(rows)]
 
 
-def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
-    """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does."""
-    x = _complex(ab)
+def _solve_close(st: _Stack, s: int, ab, b, close, prev_x, f_pred):
+    """Rayleigh-Ritz on each cluster of close branches, assigned as the tracker does.
+
+    ``ab``, ``prev_x`` (the previous speed's ``x``) real pairs ``[Re, Im]``; ``b`` complex
+    ``x^H H x`` (block, M, M).
+    """
+    x, prev = _complex(ab), st.to_rest(_complex(prev_x), st.frame(s - 1))
     for j in np.flatnonzero(close.any(axis=(1, 2))):
         cj = close[j]
         _, label = connected_components(cj | cj.T, directed=False)
@@ -177,84 +197,148 @@ def _solve_close(st: _Stack, s: int, ab, b, close, prev_rest, f_pred):
             val, vec = np.linalg.eigh(b[j][np.ix_(c, c)])
             new = x[j][:, c] @ vec
             rest = st.to_rest(new[None], st.frame(s, slice(j, j + 1)), slice(j, j + 1))[0]
-            pick = _assign(prev_rest[j][:, c], rest, -val / (2 * np.pi), f_pred[j, c])
+            pick = _assign(prev[j][:, c], rest, -val / (2 * np.pi), f_pred[j, c])
             x[j][:, c] = new[:, pick]
     return _orthonormal(_real(x))
 
 
-def _refine(st: _Stack, s: int, w: float, ab, prev_rest, f_pred):
+def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
     """Perturbation iterations at one speed from orthonormal ``ab = [Re x, Im x]``.
 
-    Returns (omega (block, M), x (block, 2 M, M)) or None when not converged.
+    All in real arithmetic (the complex ``B = x^H H x`` and ``N = x^T H x`` by their real
+    and imaginary parts). Returns (omega (block, M), ab (block, 2 M, 2 M), whether close
+    clusters were solved) or None when not converged.
     """
     n = st.size
     lt = st.frame(s)
-    eye = np.eye(n)
     diag = np.arange(n)
+    rot = np.empty((len(st.indices), 2 * n, 2 * n))
+    resolved = False
     for _ in range(MAX_ITER):
-        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M)
+        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
         taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
-        b = 1j * ((taa + tbb) + 1j * (tab - tba))  # x^H H x, H = i S, x = a + i b
-        cpl = 1j * ((taa - tbb) + 1j * (tab + tba))  # x^T H x: coupling to the conjugates
-        mu = b[:, diag, diag].real.copy()
-        omega = -mu
+        # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
+        # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
+        # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
+        br, bi = tba - tab, taa + tbb
+        mu = 2.0 * tba[:, diag, diag]
         floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
-        off = b.copy()
-        off[:, diag, diag] = 0.0
         gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
-        big = np.abs(off) > floor
-        close = big & (np.abs(off) > GAP_RATIO * np.abs(gap))
-        if close.any():  # branches come close: solve each cluster in its subspace
-            ab = _solve_close(st, s, ab, b, close, prev_rest, f_pred)
+        off2 = br * br
+        off2 += bi * bi
+        off2[:, diag, diag] = 0.0
+        big = off2 > floor * floor
+        inv_gap = np.zeros_like(gap)
+        with np.errstate(divide="ignore"):
+            np.divide(1.0, gap, out=inv_gap, where=big)
+        c2 = off2 * inv_gap * inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
+        if (c2 > GAP_RATIO**2).any():  # branches come close: solve each cluster in its subspace
+            b = br + 1j * bi
+            b[:, diag, diag] = mu
+            ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
+            resolved = True
             continue
-        c_pp = np.where(big, off, 0.0) / np.where(big, gap, 1.0)
-        conj_gap = mu[:, None, :] - omega[:, :, None]  # conjugates at +omega_j
-        d_np = cpl / conj_gap
-        second = np.sum(np.abs(c_pp) ** 2 * gap, axis=1) + np.sum(
-            np.abs(d_np) ** 2 * conj_gap, axis=1)
-        step = max(np.abs(c_pp).max(), np.abs(d_np).max())
+        cr, ci = br * inv_gap, bi * inv_gap
+        inv_conj = 1.0 / (mu[:, None, :] + mu[:, :, None])  # 1 / (mu_k - omega_j)
+        nr, ni = tab + tba, taa - tbb  # -Re N, Im N
+        n2 = nr * nr
+        n2 += ni * ni
+        dr, di = nr * -inv_conj, ni * inv_conj  # D = N_jk / (mu_k - omega_j)
+        second = np.sum(off2 * inv_gap, axis=1) + np.sum(n2 * inv_conj, axis=1)
+        step2 = max(c2.max(), (n2 * inv_conj * inv_conj).max())
         # x <- x (I + C) + conj(x) D, in real form.
-        cr, ci, dr, di = c_pp.real, c_pp.imag, d_np.real, d_np.imag
-        rot = np.concatenate([np.concatenate([eye + cr + dr, ci + di], axis=2),
-                              np.concatenate([di - ci, eye + cr - dr], axis=2)], axis=1)
+        cr[:, diag, diag] = 1.0
+        np.add(cr, dr, out=rot[:, :n, :n])
+        np.add(ci, di, out=rot[:, :n, n:])
+        np.subtract(di, ci, out=rot[:, n:, :n])
+        np.subtract(cr, dr, out=rot[:, n:, n:])
         ab = ab @ rot
-        if (np.abs(second) <= EIG_RTOL * np.abs(omega)).all() and step <= VEC_TOL:
+        if (np.abs(second) <= EIG_RTOL * np.abs(mu)).all() and step2 <= VEC_TOL**2:
             # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
-            return -(mu + second), _complex(ab)
+            return -(mu + second), ab, resolved
         ab = _orthonormal(ab)
     return None
 
 
-def _slopes(basis: ModalBasis, index: int, w, omega, y) -> np.ndarray:
-    """``d omega / dW`` (step, branch) of unit rest-coordinate vectors ``y`` (step, 2 m, m)."""
-    b = basis.blocks[index]
-    m = b.size
-    g = basis.g[np.ix_(b, b)]
-    if not basis.turning:  # -2 u^T g v for y_2 = u + i v (g skew), as the reference
-        u, v = y[:, m:].real, y[:, m:].imag
-        return -2 * np.sum(u * (g @ v), axis=1)
-    eta = y[:, :m] / basis.omega[b][None, :, None]
-    lam = 1j * omega
-    p, q = eta.real, eta.imag
-    k2 = basis.k2[np.ix_(b, b)]
-    eg = 2j * np.sum(p * (g @ q), axis=1)  # eta^H g eta, g skew
-    ek = np.sum(p * (k2 @ p) + q * (k2 @ q), axis=1)  # eta^H k2 eta, k2 symmetric
-    num = eg * lam + 2 * w[:, None] * ek
-    den = 2 * lam * np.sum(np.abs(eta) ** 2, axis=1) + w[:, None] * eg
-    return (-num / den).imag
+def _continue_phase(prev: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``y`` with each column's phase turned to the previous one's (the predictor needs a
+    continuous phase); both ``[Re, Im]`` pairs (block, rows, 2 k)."""
+    m = y.shape[-1] // 2
+    pa, pb, ya, yb = prev[..., :m], prev[..., m:], y[..., :m], y[..., m:]
+    re = np.sum(pa * ya + pb * yb, axis=-2)  # prev^H y, (block, k)
+    im = np.sum(pa * yb - pb * ya, axis=-2)
+    size = np.hypot(re, im)
+    safe = size > 0
+    cos = np.where(safe, re / np.where(safe, size, 1.0), 1.0)[..., None, :]
+    sin = np.where(safe, -im / np.where(safe, size, 1.0), 0.0)[..., None, :]
+    return np.concatenate([cos * ya - sin * yb, sin * ya + cos * yb], axis=-1)
 
 
-def _positive_definite(basis: ModalBasis, index: int, speeds: np.ndarray) -> bool:
-    """``K(W) = Omega^2 + W^2 k2`` positive definite at every speed (always, carrier held)."""
+def _extrapolation(known: np.ndarray, at: float) -> np.ndarray:
+    """Lagrange weights (k,) of the values at the speeds ``known`` (k <= 3) for speed ``at``."""
+    c = np.ones(known.size)
+    for i in range(known.size):
+        for j in range(known.size):
+            if j != i:
+                c[i] *= (at - known[j]) / (known[i] - known[j])
+    return c
+
+
+def _observe(st: _Stack, w: float, omega, x):
+    """Slopes ``d omega / dW`` (block, M) and unit rest vectors of the converged ``x``
+    (block, 2 M, 2 M) at ``omega`` (block, M), in real arithmetic.
+
+    The vectors come back branch-major, ``(block, [Re | Im] column, row)``, for
+    :func:`_mac`.
+    """
+    n = st.size
+    xt = np.ascontiguousarray(_swap(x))
+    bot = xt[:, :, n:]  # eta' = x_bot
+    if st.lt is None:  # -2 u^T g v of y_2 = u + i v (g skew) over |y|^2, as the reference
+        y = xt
+        norm2 = _fold(np.sum(y * y, axis=2))
+        slope = -2 * np.sum(bot[:, :n] * (bot[:, n:] @ st.g_t), axis=2) / norm2
+    else:  # eta = eta' / (i omega) of an eigenvector (no solve with L^T)
+        om2 = np.concatenate([omega, omega], axis=1)[:, :, None]
+        eta = np.concatenate([bot[:, n:], -bot[:, :n]], axis=1) / om2  # [Re eta | Im eta]
+        eg = 2 * np.sum(eta[:, :n] * (eta[:, n:] @ st.g_t), axis=2)  # eta^H g eta = i eg
+        ek = _fold(np.sum(eta * (eta @ st.k2), axis=2))  # eta^H k2 eta (k2 symmetric)
+        e2 = _fold(np.sum(eta * eta, axis=2))
+        # d omega / dW = (2 W ek - omega eg) / (2 omega e2 + W eg), from
+        # eta^H (-omega^2 + i omega W g + K(W)) eta = 0 differentiated in W.
+        slope = (2 * w * ek - omega * eg) / (2 * omega * e2 + w * eg)
+        y = np.concatenate([st.om[:, None, :] * eta, bot], axis=2)  # [Omega eta; eta']
+        norm2 = _fold(np.sum(y * y, axis=2))
+    y /= np.sqrt(np.concatenate([norm2, norm2], axis=1))[:, :, None]
+    return slope, y
+
+
+def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``|a_k^H b_k|^2`` (block, M) of unit vectors from :func:`_observe`."""
+    n = a.shape[1] // 2
+    aa, ab, ba, bb = a[:, :n], a[:, n:], b[:, :n], b[:, n:]
+    re = np.sum(aa * ba + ab * bb, axis=2)
+    im = np.sum(aa * bb - ab * ba, axis=2)
+    return re * re + im * im
+
+
+def _fold(v: np.ndarray) -> np.ndarray:
+    """(..., 2 k) sums over ``[Re | Im]`` columns to (..., k)."""
+    k = v.shape[-1] // 2
+    return v[..., :k] + v[..., k:]
+
+
+def _factor(basis: ModalBasis, index: int, speeds: np.ndarray):
+    """``L^T(W)`` (step, m, m) of ``K(W) = Omega^2 + W^2 k2 = L L^T`` of block ``index``;
+    None where ``K(W)`` is not positive definite somewhere; True with the carrier held."""
     if not basis.turning:
         return True
     b = basis.blocks[index]
     k = np.diag(basis.omega[b] ** 2) + speeds[:, None, None] ** 2 * basis.k2[np.ix_(b, b)]
     try:
-        np.linalg.cholesky(k)
+        return _swap(np.linalg.cholesky(k))
     except np.linalg.LinAlgError:
-        return False
-    return True
+        return None
 
 
 def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> list:
@@ -275,53 +359,65 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
         whose problem is not Hermitian somewhere (damped, or ``K(W)`` not positive definite).
     """
     count = len(basis.blocks)
-    indices = [] if basis.damped else [
-        i for i in range(count) if _positive_definite(basis, i, speeds)]
+    factors = [None] * count if basis.damped else [
+        _factor(basis, i, speeds) for i in range(count)]
+    indices = [i for i in range(count) if factors[i] is not None]
     out = [None] * count
     if not indices:
         return out
-    st = _Stack(basis, indices, speeds)
+    st = _Stack(basis, indices, [factors[i] for i in indices])
     nb, n, steps = len(indices), st.size, speeds.size
     d_a = [rest_derivative(basis, i) for i in indices]
     omega = np.empty((steps, nb, n))
-    rest = np.empty((steps, nb, 2 * n, n), dtype=complex)
+    xs = np.empty((4, nb, 2 * n, 2 * n))  # the last four speeds' x, [Re x, Im x] (ring)
+    y0 = np.empty((nb, 2 * n, n), dtype=complex)
     slope0 = []
     for j, i in enumerate(indices):
         lam, y, sl = solve_speed(basis, i, speeds[0], True, d_a[j])
         omega[0, j] = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]])
-        rest[0, j] = st.pad(j, y)
+        y0[j] = st.pad(j, y)
         slope0.append(sl)
+    xs[0] = _real(st.to_x(y0, st.frame(0)))
+    slope = np.empty((steps, nb, n))
+    y_prev = np.ascontiguousarray(_swap(_real(y0)))  # unit, branch-major (as _observe)
+    min_mac = np.ones((nb, n))
     tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
     tick()
     for s in range(1, steps):
-        pred, f_pred = rest[s - 1], omega[s - 1] / (2 * np.pi)
-        if s >= 2:
-            rho = (speeds[s] - speeds[s - 1]) / (speeds[s - 1] - speeds[s - 2])
-            pred = pred + rho * (rest[s - 1] - rest[s - 2])
-            f_pred = f_pred + rho * (omega[s - 1] - omega[s - 2]) / (2 * np.pi)
-        ab = _orthonormal(_real(st.to_x(pred, st.frame(s))))
-        done = _refine(st, s, speeds[s], ab, rest[s - 1], f_pred)
+        # x(W) is smooth in W (so is L^T(W)): extrapolated in x itself.
+        c = _extrapolation(speeds[max(s - 3, 0):s], speeds[s])
+        pred = c[-1] * xs[(s - 1) % 4]
+        f_pred = c[-1] * omega[s - 1]
+        for k in range(2, c.size + 1):
+            pred += c[-k] * xs[(s - k) % 4]
+            f_pred += c[-k] * omega[s - k]
+        f_pred /= 2 * np.pi
+        last = xs[(s - 1) % 4]
+        done = _refine(st, s, speeds[s], _orthonormal(pred), last, f_pred)
         if done is None:  # no convergence: full solves, assigned as the tracker does
-            y = np.empty_like(rest[s])
+            y = np.empty_like(y0)
+            prev = st.to_rest(_complex(last), st.frame(s - 1))
             for j, i in enumerate(indices):
                 lam, yj, _ = solve_speed(basis, i, speeds[s], False, d_a[j])
                 full = st.pad(j, yj)
                 f_new = np.concatenate([lam.imag, st.om[j, st.sizes[j]:]]) / (2 * np.pi)
-                pick = _assign(rest[s - 1, j], full, f_new, f_pred[j])
+                pick = _assign(prev[j], full, f_new, f_pred[j])
                 omega[s, j], y[j] = 2 * np.pi * f_new[pick], full[:, pick]
+            x, resolved = _real(st.to_x(y, st.frame(s))), True
         else:
-            omega[s], y = done[0], st.to_rest(done[1], st.frame(s))
-        # Keep the phase of each branch continuous (for the linear predictor).
-        p = np.sum(rest[s - 1].conj() * y, axis=1, keepdims=True)
-        rest[s] = y * np.where(np.abs(p) > 0, p.conj() / np.maximum(np.abs(p), 1e-300), 1.0)
+            omega[s], x, resolved = done
+        # The refinement keeps each branch's phase to first order (the correction has no
+        # component along x_k); a cluster solve or a full solve does not: turned back.
+        xs[s % 4] = _continue_phase(last, x) if resolved else x
+        slope[s], y = _observe(st, speeds[s], omega[s], xs[s % 4])
+        np.minimum(min_mac, _mac(y_prev, y), out=min_mac)
+        y_prev = y
         tick()
     for j, i in enumerate(indices):
         m = st.sizes[j]
-        y, om = st.unpad(j, rest[:, j]), omega[:, j, :m]
-        slope = _slopes(basis, i, speeds, om, y)
-        slope[0] = slope0[j]
-        macs = np.abs(np.sum(y[:-1].conj() * y[1:], axis=1)) ** 2
-        out[i] = branch_arrays(basis, i, 1j * om, slope, y[0], macs.min(axis=0, initial=1.0))
+        slope[0, j, :m] = slope0[j]
+        out[i] = branch_arrays(basis, i, 1j * omega[:, j, :m], slope[:, j, :m],
+                               st.unpad(j, y0[j]), min_mac[j, :m])
     return out
 
 
