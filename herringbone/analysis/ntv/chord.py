@@ -11,9 +11,13 @@ linear algebra is cheaper, so every point equals the reference to the Newton tol
   Convergence is judged on the true residual, so a stale matrix costs iterations, never
   accuracy;
 * **points in contact** (no mesh separates, the linear time-varying / Hill problem
-  ``J x = b``): GMRES right-preconditioned by the kept factors of an earlier point's ``J``,
-  from the secant extrapolation of the previous solutions, to ``LINEAR_TOL``; a point
-  that needs many iterations has its own ``J`` factorised for the next ones;
+  ``J x = b``): flexible GMRES right-preconditioned by the kept factors of an earlier
+  point's ``J`` (applied in single precision), from the quadratic extrapolation of the
+  previous solutions, to ``LINEAR_TOL``; a point that needs many iterations has its own
+  ``J`` factorised for the next ones;
+* **separated points**: the meshes that stay in contact are condensed out of the Newton
+  matrix (:mod:`~herringbone.analysis.ntv.condensed`), and a retry with twice the
+  harmonics starts its homotopy from the first stage of the failed one;
 * **receptances** by the pole-residue form
   (:class:`~herringbone.analysis.ntv.poles.PoleReceptance`): the dense ``R_l`` of a point
   from one (mesh x pole x mesh) product per order instead of block solves, element forces
@@ -27,8 +31,16 @@ is condensed into ``R_l`` exactly, the Newton matrix never sees the DOF set.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dgetrf, dgetrs
 
+from herringbone.analysis.ntv.condensed import (
+    CONTACT_TOL,
+    MIN_CONDENSED,
+    NEAR_EXACT,
+    Condensation,
+    CondensedFactor,
+    DenseFactor,
+    contact_deviation,
+)
 from herringbone.analysis.ntv.harmonic_balance import (
     LINEAR_HARMONICS,
     NEWTON_MAX_ITER,
@@ -63,18 +75,29 @@ class Chord:
         self.factor = None
         self.factorizations = 0
         self.steps = 0
-        self._history = []  # the last two linear solutions: the next start by a secant
+        self._history = []  # the last three linear solutions: the next start, extrapolated
+        self._condensation = None  # the per-point part of the condensed Newton matrices
+        self._exact = None  # the receptance at which condensed steps were too slow
+        self.most_smoothed = None  # (eps, x) of the most smoothed converged solve, newton()
 
     def _refactor(self, g, r, w) -> None:
-        lu, piv, info = dgetrf(self.hb.jacobian(g, r, w), overwrite_a=True)
-        if info != 0:  # as np.linalg.solve in the reference
-            raise np.linalg.LinAlgError(f"Newton matrix: LAPACK dgetrf info {info}")
-        self.factor = (lu, piv)
+        """Factorise the Newton matrix at the sampled derivatives ``g``: with the meshes
+        in contact condensed out (:mod:`~herringbone.analysis.ntv.condensed`) when at least
+        ``MIN_CONDENSED`` of them, and some others, are; the full matrix otherwise."""
+        hb = self.hb
+        dev = contact_deviation(g, hb._k, hb.system.kbar)
+        contact = dev <= CONTACT_TOL
+        if MIN_CONDENSED <= contact.sum() < contact.size and self._exact is not r:
+            cond = self._condensation
+            if cond is None or not cond.matches(r, w, contact):
+                cond = self._condensation = Condensation(hb, r, w, contact)
+            self.factor = CondensedFactor(hb, cond, g, w, dev[contact].max())
+        else:
+            self.factor = DenseFactor(hb.jacobian(g, r, w))
         self.factorizations += 1
 
     def _solve(self, rhs: np.ndarray) -> np.ndarray:
-        x, _ = dgetrs(*self.factor, rhs)
-        return x
+        return self.factor.solve(rhs)
 
     def iterate(self, x, r, w, eps=0.0, contact=None, tol=None, max_iter=None):
         """Chord / Newton iterations from ``x`` (basis, mesh); returns (x, ok, steps).
@@ -89,6 +112,7 @@ class Chord:
         tol = NEWTON_TOL if tol is None else tol
         max_iter = NEWTON_MAX_ITER if max_iter is None else max_iter
         shape = x.shape
+        self._exact = None  # each stage tries the condensed matrices again
         res, g = hb.residual(x, r, w, contact, eps)
         norm = np.linalg.norm(res)
         fresh, steps, factors, start = False, 0, 0, norm
@@ -109,6 +133,9 @@ class Chord:
             if not fresh and not norm_t <= self.slow * norm:
                 self.factor = None  # stale matrix: refactor here and take a Newton step
                 continue
+            if (fresh and self.factor.condensed and self.factor.deviation > NEAR_EXACT
+                    and not norm_t <= self.slow * norm):
+                self._exact = r  # the condensed matrix is too rough here: full ones
             if fresh:  # a full Newton step: backtrack as the reference does
                 step = 1.0
                 while not (norm_t < (1 - 1e-4 * step) * norm or step < 1e-3):
@@ -122,14 +149,19 @@ class Chord:
             self.steps += 1
 
     def newton(self, x, r, w, eps, max_iter=None):
-        """As :meth:`HarmonicBalance.newton`: (x, converged, iterations)."""
-        return self.iterate(x, r, w, eps=eps, max_iter=max_iter)
+        """As :meth:`HarmonicBalance.newton`: (x, converged, iterations); the converged
+        solve of the largest ``eps`` since the caller last reset ``most_smoothed`` to None
+        is kept there as ``(eps, x)``."""
+        x, ok, its = self.iterate(x, r, w, eps=eps, max_iter=max_iter)
+        if ok and (self.most_smoothed is None or eps > self.most_smoothed[0]):
+            self.most_smoothed = (eps, x)
+        return x, ok, its
 
     def solve_linear(self, r, w) -> HbPoint:
         """The linear time-varying solution (full contact) of ``J x = b``.
 
         GMRES (right-preconditioned by the kept LU factors of an earlier point's ``J``,
-        restarted from the secant extrapolation of the last two solutions), to
+        started from the quadratic extrapolation of the last three solutions), to
         ``LINEAR_TOL``; when it needs more than ``GMRES_REFACTOR`` iterations, ``J`` of
         this point is factorised for the next points, and without convergence in
         ``GMRES_MAX`` the point is solved with that factorisation directly.
@@ -138,11 +170,13 @@ class Chord:
         shape = (hb.basis.size, hb.system.kbar.size)
         hill = _Hill(hb, r, w)
         past = self._history
-        x0 = (2 * past[1] - past[0] if len(past) == 2 else past[0] if past
+        x0 = (3 * past[2] - 3 * past[1] + past[0] if len(past) == 3 else
+              2 * past[1] - past[0] if len(past) == 2 else past[0] if past
               else np.zeros(shape)).ravel()
         x, its = None, 0
         if self.factor is not None:
-            x, its = _gmres(hill.matvec, self._solve, hill.b, x0, LINEAR_TOL, GMRES_MAX)
+            x, its = _gmres(hill.matvec, self.factor.precondition, hill.b, x0, LINEAR_TOL,
+                            GMRES_MAX)
         if x is None or its > GMRES_REFACTOR:
             contact = np.ones_like(hb._k, dtype=bool)
             _, g = hb.residual(np.zeros(shape), r, w, contact)
@@ -152,7 +186,7 @@ class Chord:
                 its += 1
         self.steps += its
         x = x.reshape(shape)
-        self._history = [*self._history[-1:], x]
+        self._history = [*self._history[-2:], x]
         n = hill.forces(x)
         # Reported as one iteration (one linear solve), as the reference does.
         return HbPoint(hb.basis.to_complex(x), False, True, 1, hb.basis.to_complex(n))
@@ -190,8 +224,9 @@ class _Hill:
 def _gmres(matvec, precondition, b, x0, tol, max_iter):
     """Right-preconditioned GMRES for ``A x = b`` from ``x0``: ``(x, iterations)``, x None
     when ``|b - A x| <= tol |x|`` is not reached in ``max_iter`` iterations (Saad,
-    *Iterative Methods for Sparse Linear Systems*, alg. 9.5: Givens rotations, classical
-    Gram-Schmidt applied twice)."""
+    *Iterative Methods for Sparse Linear Systems*, alg. 9.6, flexible GMRES: the
+    preconditioned vectors are kept, so the preconditioner may be inexact, e.g. single
+    precision; Givens rotations, classical Gram-Schmidt applied twice)."""
     r0 = b - matvec(x0)
     beta = np.linalg.norm(r0)
     scale = max(np.linalg.norm(x0), np.linalg.norm(b), 1e-300)
@@ -265,6 +300,7 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
             state = point.state(system, f, t)
         if state.separated.any():
             # Retry with twice the harmonics before giving up (to the BDF fallback).
+            start = full_contact.coefficients
             for count in (nonlinear_harmonics, 2 * nonlinear_harmonics):
                 if count not in solvers:
                     solvers[count] = chord_solver(system, count, n_time=8 * count)
@@ -273,9 +309,14 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
                 if previous is not None:
                     point = solvers[count].solve_nonlinear(r, w, previous, continued=True)
                 if point is None or not point.converged:
-                    point = solvers[count].solve_nonlinear(r, w, full_contact.coefficients)
+                    solvers[count].chord.most_smoothed = None
+                    point = solvers[count].solve_nonlinear(r, w, start)
+                    if not point.converged and start is not full_contact.coefficients:
+                        # As the reference: the homotopy from the full-contact solution.
+                        point = solvers[count].solve_nonlinear(r, w, full_contact.coefficients)
                 if point.converged:
                     break
+                start = _first_stage(solvers[count], start)
             previous = point.coefficients if point.converged else None
             state = point.state(system, f, t) if point.converged else None
         else:
@@ -288,3 +329,18 @@ def fast_sweep(system: NtvSystem, mesh_frequency_hz, progress=None,
         if progress is not None:
             progress(n + 1, freqs.size)
     return HbSweep(states, np.array(flags), np.array(ok), np.array(iters), coeffs)
+
+
+def _first_stage(hb: HarmonicBalance, default: np.ndarray) -> np.ndarray:
+    """Start of the retry's smoothing homotopy: the first (most smoothed) stage solution of
+    the failed homotopy of ``hb`` (order, mesh), else ``default``.
+
+    The heavily smoothed first stage is a regularised problem whose solution the retry with
+    more harmonics reaches in a step or two from the fewer-harmonic one (from the
+    full-contact solution it costs about as much as all later stages together); the later
+    stages continue from it as in the reference, and a retry that fails from there runs
+    again from the full-contact solution.
+    """
+    if hb.chord.most_smoothed is None:
+        return default
+    return hb.basis.to_complex(hb.chord.most_smoothed[1])
