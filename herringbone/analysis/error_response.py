@@ -123,7 +123,8 @@ def _stiffness_kappa(model: Model, stagger, torque) -> dict[int, np.ndarray]:
     ------
     ConfigError
         If ``k(t)`` of a mesh falls to zero or below over a mesh cycle (harmonic amplitudes
-        larger than the mean stiffness), naming the stiffness table.
+        larger than the mean stiffness), naming the stiffness table (``model.mesh_excitation``
+        refuses it).
     """
     excitation = model.mesh_excitation(torque=torque, stagger=stagger)
     try:
@@ -131,17 +132,6 @@ def _stiffness_kappa(model: Model, stagger, torque) -> dict[int, np.ndarray]:
     except ConfigError as exc:
         raise ConfigError("mesh_model", "the time-varying stiffness needs mesh-stiffness "
                           f"harmonics ({exc})") from None
-    n_tau = 1024 * int(excitation.harmonics.max())  # the minimum to ~5e-6 of the amplitude
-    tau = 2 * np.pi * np.arange(n_tau) / n_tau
-    k_min = excitation.stiffness_samples(tau).min(axis=0)  # (mesh,)
-    if (k_min <= 0).any():
-        j = int(np.argmin(k_min))
-        kind = "sun_planet" if model.meshes.kind[j] == "sp" else "ring_planet"
-        raise ConfigError(f"{excitation.table}.{kind}.stiffness",
-                          f"k(t) of mesh {model.meshes.labels[j]} falls to "
-                          f"{k_min[j] / 1e6:.4g} N/um over a mesh cycle (mean "
-                          f"{excitation.mean_stiffness[j] / 1e6:.4g} N/um): the mesh stiffness "
-                          "must stay > 0 (harmonic amplitudes too large)")
     out: dict[int, np.ndarray] = {}
     for order, amp in zip(ks.harmonics, ks.amplitudes, strict=True):
         out[int(order)] = amp / 2

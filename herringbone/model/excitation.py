@@ -271,10 +271,33 @@ def mesh_excitation(model, torque: float | None = None,
                         {k: t.stiffness_orders for k, t in types.items()}, gamma, kinds, n)
     used_torque = model.gear_set.operating.input_torque if load_torque is None else load_torque
     load = np.full(len(kinds), model.static_mesh_load(load_torque))
-    return MeshExcitation(
+    out = MeshExcitation(
         harmonics=np.arange(1, n + 1), te=te, stiffness=stiffness,
         mean_stiffness=model.meshes.stiffness.astype(float), static_load=load,
         torque=float(used_torque), table=which, mesh_types=types,
         te_orders=np.asarray(te_orders, dtype=int),
         stiffness_orders=np.asarray(k_orders, dtype=int),
     )
+    if k_orders:
+        _check_positive_stiffness(model, out)
+    return out
+
+
+def _check_positive_stiffness(model, excitation: MeshExcitation) -> None:
+    """Refuse stiffness harmonics that take ``k(t)`` of a mesh to zero or below.
+
+    A mesh with no stiffness for part of its cycle has no tooth pair in contact; a negative one
+    pulls the teeth together. Sampled at 1024 points per cycle of the highest harmonic: a
+    minimum missed between samples is below ``(pi / 1024)^2 / 2`` (5e-6) of the fluctuation.
+    """
+    n_tau = 1024 * int(excitation.harmonics.max())
+    tau = 2 * np.pi * np.arange(n_tau) / n_tau
+    k_min = excitation.stiffness_samples(tau).min(axis=0)  # (mesh,)
+    if (k_min <= 0).any():
+        j = int(np.argmin(k_min))
+        kind = MESH_TYPES[str(model.meshes.kind[j])]
+        raise ConfigError(f"{excitation.table}.{kind}.stiffness",
+                          f"k(t) of mesh {model.meshes.labels[j]} falls to "
+                          f"{k_min[j] / 1e6:.4g} N/um over a mesh cycle (mean "
+                          f"{excitation.mean_stiffness[j] / 1e6:.4g} N/um): the mesh stiffness "
+                          "must stay > 0 (harmonic amplitudes too large)")

@@ -130,3 +130,24 @@ def test_a_period_too_long_to_integrate_allocates_nothing(f_mesh):
     _, _, problem, rec, _ = _planet_runout("20 um")
     assert not NewmarkSolver(problem, rec, f_mesh).feasible
     assert NewmarkSolver(problem, rec, 1000.0).feasible
+
+
+def test_every_analysis_refuses_a_negative_stiffness(capsys, tmp_path):
+    """The refusal lives where the excitation is built, so ntv (which gave zero mesh forces
+    everywhere: every mesh 'separated') and the LTI response refuse it too, in one line."""
+    from herringbone.cli import main
+
+    gs = _with_stiffness(1.5 * KBAR_SP)
+    with pytest.raises(ConfigError, match="excitation.sun_planet.stiffness"):
+        build_model(gs).mesh_excitation()
+    path = tmp_path / "negative.toml"
+    path.write_text('extends = "example:sondkar2012"\n[excitation]\nload_cases = []\n'
+                    "[[excitation.sun_planet.stiffness]]\nharmonic = 1\n"
+                    'amplitude = "700 N/um"\nphase = 0\n')
+    for command in (["ntv", str(path), "--mesh-freq", "2000:3000:2"],
+                    ["response", str(path), "--mesh-freq", "2000:3000:3"]):
+        assert main(command) == 2
+        err = [line for line in capsys.readouterr().err.splitlines()
+               if line.startswith("error:")]
+        assert len(err) == 1 and "excitation.sun_planet.stiffness" in err[0]
+        assert "falls to" in err[0]
