@@ -133,7 +133,9 @@ class ErrorResponseResult(DatasetResult):
         return buf.getvalue()
 
     def table(self) -> str:
-        """Per mesh frequency: the dynamic K_gamma, the largest line and contact loss."""
+        """Per mesh frequency: the dynamic K_gamma, the largest line and contact loss; ntv
+        also whether the point converged, the largest open fraction of a mesh's period and
+        the solver that gave it."""
         ds = self.dataset
         rows = [f"# error-induced response ({ds.attrs.get('mesh_model')}), torque "
                 f"{ds.attrs.get('torque_nm'):g} N m, sources: {ds.attrs.get('sources')}",
@@ -141,7 +143,11 @@ class ErrorResponseResult(DatasetResult):
                 f"{'at order':>9} {'sensor (N)':>10} {'loss':>5}"]
         converged = ds["converged"].values if "converged" in ds else None
         if converged is not None:  # ntv: a point that did not converge is not a solution
-            rows[-1] += f" {'converged':>9}"
+            rows[-1] += f" {'converged':>9} {'open (%)':>8}  method"
+            open_percent = (100 * ds["separation_fraction"].values.max(axis=1)
+                            if "separation_fraction" in ds else np.full(converged.shape, np.nan))
+            method = (ds["method"].values if "method" in ds
+                      else np.full(converged.shape, "-", dtype=object))
         orders = ds["line_order"].values
         for a, f in enumerate(ds["mesh_frequency"].values):
             amp = ds["spectrum"].values[a]
@@ -151,7 +157,8 @@ class ErrorResponseResult(DatasetResult):
                         f"{amp[b].max():12.2f} {orders[b]:9.4f} {sensor:10.2f} "
                         f"{int(ds['contact_loss'].values[a]):5d}")
             if converged is not None:
-                rows[-1] += f" {'yes' if converged[a] else 'NO':>9}"
+                rows[-1] += (f" {'yes' if converged[a] else 'NO':>9} {open_percent[a]:8.1f}  "
+                             f"{method[a]}")
         if converged is not None and not converged.all():
             rows.append("# converged NO: the periodic solve stopped short (teeth separate); "
                         "those values are not a solution")

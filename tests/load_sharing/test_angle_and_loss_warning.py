@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -54,10 +55,14 @@ def test_the_ntv_table_marks_points_that_did_not_converge():
 
     ds = error_response(load_gear_set(RUNOUT), [1000.0, 2000.0]).dataset
     assert "converged" not in ds.data_vars and "converged" not in error_response_table(ds)
-    ds = ds.assign(converged=("mesh_frequency", [True, False]))
+    ds = ds.assign(converged=("mesh_frequency", [True, False]),
+                   method=("mesh_frequency", ["harmonic balance", "time integration"]),
+                   separation_fraction=(("mesh_frequency", "mesh"),
+                                        np.outer([0.0, 0.217], np.ones(ds.sizes["mesh"]))))
     rows = ErrorResponseResult(ds).table().splitlines()
-    assert rows[1].split()[-1] == "converged"
-    assert rows[2].split()[-1] == "yes" and rows[3].split()[-1] == "NO"
+    assert rows[1].split()[-4:] == ["converged", "open", "(%)", "method"]
+    assert rows[2].split()[-4:] == ["yes", "0.0", "harmonic", "balance"]
+    assert rows[3].split()[-4:] == ["NO", "21.7", "time", "integration"]
     assert rows[-1].startswith("# converged NO") and "not a solution" in rows[-1]
 
 
