@@ -33,6 +33,7 @@ A housing sensor reads the fixed member's support force (x and y).
 from __future__ import annotations
 
 import math
+import numbers
 from collections import OrderedDict
 from fractions import Fraction
 
@@ -122,7 +123,8 @@ def _stiffness_kappa(model: Model, stagger, torque) -> dict[int, np.ndarray]:
     ------
     ConfigError
         If ``k(t)`` of a mesh falls to zero or below over a mesh cycle (harmonic amplitudes
-        larger than the mean stiffness), naming the stiffness table.
+        larger than the mean stiffness), naming the stiffness table (``model.mesh_excitation``
+        refuses it).
     """
     excitation = model.mesh_excitation(torque=torque, stagger=stagger)
     try:
@@ -130,17 +132,6 @@ def _stiffness_kappa(model: Model, stagger, torque) -> dict[int, np.ndarray]:
     except ConfigError as exc:
         raise ConfigError("mesh_model", "the time-varying stiffness needs mesh-stiffness "
                           f"harmonics ({exc})") from None
-    n_tau = 1024 * int(excitation.harmonics.max())  # the minimum to ~5e-6 of the amplitude
-    tau = 2 * np.pi * np.arange(n_tau) / n_tau
-    k_min = excitation.stiffness_samples(tau).min(axis=0)  # (mesh,)
-    if (k_min <= 0).any():
-        j = int(np.argmin(k_min))
-        kind = "sun_planet" if model.meshes.kind[j] == "sp" else "ring_planet"
-        raise ConfigError(f"{excitation.table}.{kind}.stiffness",
-                          f"k(t) of mesh {model.meshes.labels[j]} falls to "
-                          f"{k_min[j] / 1e6:.4g} N/um over a mesh cycle (mean "
-                          f"{excitation.mean_stiffness[j] / 1e6:.4g} N/um): the mesh stiffness "
-                          "must stay > 0 (harmonic amplitudes too large)")
     out: dict[int, np.ndarray] = {}
     for order, amp in zip(ks.harmonics, ks.amplitudes, strict=True):
         out[int(order)] = amp / 2
@@ -336,8 +327,10 @@ def _ntv(model, system, dyn, h, kappa, f, torque, harmonics, static, progress, g
     from herringbone.analysis.error_periodic import DEFAULT_HARMONICS
 
     count = DEFAULT_HARMONICS if harmonics is None else harmonics
-    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= 32:
+    if isinstance(count, bool) or not isinstance(count, numbers.Integral) \
+            or not 1 <= count <= 32:
         raise ConfigError("harmonics", f"must be an integer 1..32, got {harmonics!r}")
+    count = int(count)  # numpy integers too
     mu = [_mesh_orders(model, s, o) for s, o in zip(h.source, h.order, strict=True)]
     problem = periodic_problem(model, system, h, mu, kappa, torque, count)
     with np.errstate(all="ignore"):
