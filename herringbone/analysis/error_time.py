@@ -105,6 +105,9 @@ class NewmarkSolver:
         self.vl = receptance.vphi  # (mesh, mode)
         self.om2 = receptance.omega2
         self.c = receptance.c
+        self.k = self.e = None
+        if not self.feasible:  # the caller keeps its flagged state: sample nothing (at a low
+            return  # mesh frequency the grid is millions of steps, gigabytes of samples)
         dt = self.dt
         s = np.diag(self.om2 + 4 / dt**2) + (2 / dt) * self.c
         self.s_inv = np.linalg.inv(s)
@@ -140,6 +143,8 @@ class NewmarkSolver:
 
         ``stepwise``: the reference loop (one Python step at a time) instead of the block
         recursion of :mod:`herringbone.analysis.error_blocks` (the same steps)."""
+        if not self.feasible:
+            raise ValueError(f"{self.n_time} steps a period: too long to integrate")
         p = self.p
         eta, vel = self.start(drive)
         n_mesh = p.kbar.size
