@@ -111,6 +111,12 @@ def check_count(count: int, maximum: int, field: str, what: str = "points") -> i
     return count
 
 
+def memory_budget() -> float:
+    """Bytes one run may still allocate: half the available memory (the machine is shared),
+    and at most what an address-space limit (``ulimit -v``) leaves beyond the process's size."""
+    return min(available_memory() / 2, _address_space_left())
+
+
 def available_memory() -> int:
     """Bytes of memory available to this process now (MemAvailable on Linux), else 4 GiB."""
     try:
@@ -124,6 +130,21 @@ def available_memory() -> int:
         return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
     except (ValueError, OSError, AttributeError):
         return 4 * 2**30
+
+
+def _address_space_left() -> int | float:
+    """``RLIMIT_AS`` less the process's virtual size (VmSize), or inf without a limit."""
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+        if soft == resource.RLIM_INFINITY or soft < 0:
+            return math.inf
+        with open("/proc/self/status") as fh:
+            size = next(int(line.split()[1]) * 1024 for line in fh if line.startswith("VmSize:"))
+        return max(soft - size, 0)
+    except (ImportError, OSError, ValueError, IndexError, StopIteration):
+        return math.inf
 
 
 def check_memory(nbytes: float, field: str, what: str = "the run") -> None:

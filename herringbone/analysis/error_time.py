@@ -50,6 +50,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from herringbone.analysis.error_periodic import PeriodicProblem, PeriodicState, analysis
+from herringbone.errors import ConfigError
+from herringbone.limits import memory_budget
 
 REFINE = 2  # at least this many time steps per harmonic-balance sample
 OMEGA_DT = 4.0  # largest omega dt (the stiffest elastic mode)
@@ -108,6 +110,7 @@ class NewmarkSolver:
         self.k = self.e = None
         if not self.feasible:  # the caller keeps its flagged state: sample nothing (at a low
             return  # mesh frequency the grid is millions of steps, gigabytes of samples)
+        self._check_memory(problem, mesh_frequency)
         dt = self.dt
         s = np.diag(self.om2 + 4 / dt**2) + (2 / dt) * self.c
         self.s_inv = np.linalg.inv(s)
@@ -115,6 +118,32 @@ class NewmarkSolver:
         self.g = self.vl @ self.s_inv_b  # (mesh, mesh)
         tau = 2 * np.pi * np.arange(self.n_time) / self.n_time
         self.k, self.e = problem.samples_at(tau)
+
+    def memory_bytes(self) -> int:
+        """Estimated peak bytes of :meth:`integrate`: eight (time, mesh) arrays (the samples
+        ``k``, ``e``; ``u``, ``n``, the contact force and the previous period's ``u``; the
+        temporaries of the sampling and of the spectra) and the all-in-contact step inverses
+        (kept for the period, or a chunk of steps with its temporaries)."""
+        n_mesh = self.p.kbar.size
+        inverses = self.n_time * n_mesh**2 * 8
+        if inverses > INVERSE_BYTES:
+            from herringbone.analysis.error_blocks import CHUNK
+
+            inverses = 3 * CHUNK * n_mesh**2 * 8
+        return 8 * self.n_time * n_mesh * 8 + inverses
+
+    def _check_memory(self, problem: PeriodicProblem, mesh_frequency: float) -> None:
+        """Refuse, in one line, an integration that would not fit in memory."""
+        need, budget = self.memory_bytes(), memory_budget()
+        if need > budget:
+            raise ConfigError(
+                "mesh_frequency",
+                f"the time integration of the separated point at {mesh_frequency:g} Hz "
+                f"({self.n_time:,} steps over the common period of {problem.period} mesh "
+                f"cycles) needs about {need / 2**30:.1f} GiB, more than the memory left to it "
+                f"({budget / 2**30:.1f} GiB: half the available memory, at most what ulimit -v "
+                "leaves); raise the mesh frequency, keep fewer "
+                "members with turning errors, or use --mesh-model ltv (superposition)")
 
     def start(self, drive: np.ndarray):
         """Modal state ``(eta, eta')`` at ``t = 0`` of a periodic drive ``N_n`` (harmonic, mesh)."""
@@ -165,8 +194,9 @@ class NewmarkSolver:
             one_period()
             # us holds t = dt..T (index 0 is t = T = 0 of the next period)
             amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)
-            if prev is not None:
-                d = float(np.abs(us - prev).max())
+            if prev is not None:  # (in place: at a long period each array is ~100 MB)
+                np.subtract(prev, us, out=prev)
+                d = float(np.abs(prev, out=prev).max())
                 if d_prev is not None and d_prev > 0:
                     rho = min(d / d_prev, 0.999)
                     bound = d / (1 - rho) / amp

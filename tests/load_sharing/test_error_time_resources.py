@@ -33,3 +33,37 @@ def test_an_infeasible_period_samples_nothing(runout):
     assert 2 * solver.n_time * problem.kbar.size * 8 > 30 * peak
     with pytest.raises(ValueError, match="too long"):
         solver.integrate(problem.compliance[None].astype(complex))
+
+
+def test_an_integration_that_does_not_fit_is_refused_in_one_line(runout, monkeypatch):
+    """With a memory budget below the estimate (patched) the solver refuses before sampling,
+    naming the mesh frequency; with one above it, it samples."""
+    import herringbone.analysis.error_time as error_time
+    from herringbone.errors import ConfigError
+
+    problem, rec = runout
+    need = NewmarkSolver(problem, rec, 1000.0).memory_bytes()
+    assert need > 8 * 8 * 16 * 18_000  # the eight (time, mesh) arrays of ~18,000 steps
+    monkeypatch.setattr(error_time, "memory_budget", lambda: 0.9 * need)
+    with pytest.raises(ConfigError, match=r"mesh_frequency: .*1000 Hz.* GiB") as info:
+        NewmarkSolver(problem, rec, 1000.0)
+    assert "\n" not in str(info.value)
+    monkeypatch.setattr(error_time, "memory_budget", lambda: 1.1 * need)
+    assert NewmarkSolver(problem, rec, 1000.0).k is not None
+
+
+def test_the_memory_budget_sees_an_address_space_limit():
+    """Under ``ulimit -v`` (RLIMIT_AS) the budget is at most what the limit leaves, not half
+    the machine's free memory (a MemoryError traceback after minutes of integration
+    otherwise)."""
+    import resource
+    import subprocess
+    import sys
+
+    hard = resource.getrlimit(resource.RLIMIT_AS)[1]
+    limit = 3 * 2**30 if hard == resource.RLIM_INFINITY else min(3 * 2**30, hard)
+    code = (f"import resource; resource.setrlimit(resource.RLIMIT_AS, ({limit}, {hard})); "
+            "from herringbone.limits import memory_budget; print(int(memory_budget()))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=60, check=True).stdout
+    assert 0 < int(out) < limit
