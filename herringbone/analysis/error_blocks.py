@@ -98,6 +98,17 @@ def contact_inverses(g: np.ndarray, kbar: np.ndarray, k: np.ndarray, e: np.ndarr
     return dm, np.einsum("tij,tj->ti", dm, ke @ g.T) + ke
 
 
+def period_inverses(g: np.ndarray, kbar: np.ndarray, k: np.ndarray, e: np.ndarray):
+    """:func:`contact_inverses` of every step, computed a chunk at a time into the result (its
+    temporaries would double the peak of a whole-period call)."""
+    n_time, n_mesh = k.shape
+    dm, dke = np.empty((n_time, n_mesh, n_mesh)), np.empty((n_time, n_mesh))
+    for lo in range(0, n_time, CHUNK):
+        dm[lo:lo + CHUNK], dke[lo:lo + CHUNK] = contact_inverses(
+            g, kbar, k[lo:lo + CHUNK], e[lo:lo + CHUNK])
+    return dm, dke
+
+
 def integrate_period(rec: ModalBlocks, xi: np.ndarray, h: np.ndarray, n_time: int, chunk,
                      kbar: np.ndarray, u_s: np.ndarray, us: np.ndarray, ns: np.ndarray,
                      fs: np.ndarray, max_tries: int):

@@ -223,12 +223,13 @@ class NewmarkSolver:
             ModalBlocks,
             contact_inverses,
             integrate_period,
+            period_inverses,
         )
 
         rec = ModalBlocks(self.vl, self.om2, np.diag(self.c), self.dt, self.n_time)
         g, kbar = rec.g, self.p.kbar
         if self.n_time * kbar.size**2 * 8 <= INVERSE_BYTES:  # once for all periods
-            every = contact_inverses(g, kbar, self.k, self.e)
+            every = period_inverses(g, kbar, self.k, self.e)
 
             def chunk(idx):
                 return self.k[idx], self.e[idx], tuple(x[idx] for x in every)

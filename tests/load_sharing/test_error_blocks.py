@@ -83,3 +83,30 @@ def test_blocks_and_the_stepwise_loop_reach_the_same_separated_periodic_state(se
     np.testing.assert_allclose(fast.state.deflection, reference.state.deflection, rtol=0,
                                atol=1e-9 * np.abs(reference.state.deflection).max())
     assert abs(fast.periodicity - reference.periodicity) <= 1e-3 * reference.periodicity
+
+
+def test_the_period_inverses_are_the_chunk_inverses_without_their_temporaries():
+    """The inverses kept for a whole period (up to error_time.INVERSE_BYTES) equal those of
+    one call, and the peak memory of computing them stays near their own size (a single call
+    over the period holds its temporaries as well: twice the budget)."""
+    import tracemalloc
+
+    from herringbone.analysis.error_blocks import CHUNK, contact_inverses, period_inverses
+
+    rng = np.random.default_rng(5)
+    a = rng.normal(size=(16, 16)) * 0.1
+    g, kbar = a @ a.T, np.full(16, 2.0)
+    n = 8 * CHUNK + 96
+    k = kbar * (1 + 0.2 * rng.uniform(-1, 1, size=(n, 16)))
+    e = rng.normal(size=(n, 16))
+    tracemalloc.start()
+    try:
+        dm, dke = period_inverses(g, kbar, k, e)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    chunk = CHUNK * 16 * 16 * 8  # the inverses of one chunk
+    assert peak < dm.nbytes + dke.nbytes + 3 * chunk  # one call: ~ 2 x (dm.nbytes)
+    ref_dm, ref_dke = contact_inverses(g, kbar, k, e)
+    np.testing.assert_array_equal(dm, ref_dm)
+    np.testing.assert_array_equal(dke, ref_dke)
