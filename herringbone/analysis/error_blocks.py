@@ -130,6 +130,8 @@ def integrate_period(rec: ModalBlocks, xi: np.ndarray, h: np.ndarray, n_time: in
     Returns
     -------
     xi, h : the state and flags at ``t = T``.
+    unsettled : int
+        Steps whose active set still changed at its last try (``max_tries``).
     """
     b, n_mesh = rec.b, kbar.size
     g, vl = rec.g, rec.vl
@@ -139,6 +141,7 @@ def integrate_period(rec: ModalBlocks, xi: np.ndarray, h: np.ndarray, n_time: in
     slots = [rows[i] for i in range(b)]
     history = [(rec.markov[:, :n_mesh * i], buf[n_mesh * (b - i):]) for i in range(b)]
     w = np.zeros((b, n_mesh))  # the block history's deflection of each step
+    unsettled = 0
     free, power, kick = rec.free, rec.power, rec.kick
     for lo in range(0, n_time, CHUNK):
         idx = (1 + np.arange(lo, min(lo + CHUNK, n_time))) % n_time
@@ -178,6 +181,8 @@ def integrate_period(rec: ModalBlocks, xi: np.ndarray, h: np.ndarray, n_time: in
                     if (h_new == h).all():
                         break
                     h = h_new
+                else:  # the flags still changed at the last try
+                    unsettled += 1
                 slots[i][:] = (kbar - kt * h) * u + kt * h * et
                 u_chunk[t] = u
                 i += 1
@@ -185,4 +190,4 @@ def integrate_period(rec: ModalBlocks, xi: np.ndarray, h: np.ndarray, n_time: in
             xi = np.einsum("mij,mj->mi", power, xi) + np.einsum("smi,sm->mi", kick, p)
         f = np.where(u_chunk > e, k * (u_chunk - e), 0.0)
         us[idx], fs[idx], ns[idx] = u_chunk, f, kbar * u_chunk - f
-    return xi, h
+    return xi, h, unsettled

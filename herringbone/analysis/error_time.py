@@ -37,8 +37,9 @@ periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after e
 largest change of ``u`` from the previous period ``d_n`` and its contraction ``rho = d_n /
 d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it must be below
 ``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and ``MAX_STEPS``)
-cap it; the state is then flagged not converged. ``feasible`` is False where three periods
-exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
+cap it; the state is then flagged not converged, as it is where a step's active set still
+changed at its last try (``MAX_ACTIVE_SET``) in the final period. ``feasible`` is False
+where three periods exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
 """
 
 from __future__ import annotations
@@ -191,7 +192,7 @@ class NewmarkSolver:
             one_period = self._blocks(eta, vel, h, us, ns, fs)
         bound, periods = np.inf, 0
         for periods in range(1, max_periods + 1):
-            one_period()
+            unsettled = one_period()  # steps whose contact set did not settle
             # us holds t = dt..T (index 0 is t = T = 0 of the next period)
             amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)
             if prev is not None:  # (in place: at a long period each array is ~100 MB)
@@ -205,7 +206,7 @@ class NewmarkSolver:
                 d_prev = d
             if progress is not None:
                 progress(periods, bound)
-            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL:
+            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL and not unsettled:
                 break
             if prev is None:
                 prev = us.copy()
@@ -214,7 +215,8 @@ class NewmarkSolver:
         state = PeriodicState(
             deflection=analysis(us, p.size), force=analysis(fs, p.size), drive=analysis(ns, p.size),
             force_samples=fs[::self.refine].copy(), separation=1.0 - (fs > 0).mean(axis=0),
-            iterations=periods, converged=bool(bound <= PERIODIC_TOL), residual=float(bound))
+            iterations=periods, converged=bool(bound <= PERIODIC_TOL and not unsettled),
+            residual=float(bound))
         return TimeState(state, float(bound), periods, state.converged)
 
     def _blocks(self, eta, vel, h, us, ns, fs):
@@ -242,9 +244,10 @@ class NewmarkSolver:
                                                               + self.vl @ eta, 0)), "h": h}
 
         def one_period():
-            state["xi"], state["h"] = integrate_period(
+            state["xi"], state["h"], unsettled = integrate_period(
                 rec, state["xi"], state["h"], self.n_time, chunk, kbar,
                 self.p.torque_deflection, us, ns, fs, MAX_ACTIVE_SET)
+            return unsettled
         return one_period
 
     def _stepwise(self, eta, vel, acc, h, us, ns, fs):
@@ -265,6 +268,7 @@ class NewmarkSolver:
 
         def one_period():
             eta, vel, acc, h, z = st["eta"], st["vel"], st["acc"], st["h"], st["z"]
+            unsettled = 0
             for j in range(self.n_time):
                 jj = (j + 1) % self.n_time
                 kt, et = self.k[jj], self.e[jj]
@@ -280,6 +284,8 @@ class NewmarkSolver:
                     if (h_new == h).all():
                         break
                     h = h_new
+                else:  # the flags still changed at the last try
+                    unsettled += 1
                 f = np.where(h, kt * (u - et), 0.0)
                 n = kbar * u - f
                 if diagonal:
@@ -292,6 +298,7 @@ class NewmarkSolver:
                     z = step @ z + drive_z @ n
                 us[jj], ns[jj], fs[jj] = u, n, f
             st.update(eta=eta, vel=vel, acc=acc, h=h, z=z)
+            return unsettled
         return one_period
 
     def _step_matrices(self):

@@ -110,3 +110,20 @@ def test_the_period_inverses_are_the_chunk_inverses_without_their_temporaries():
     ref_dm, ref_dke = contact_inverses(g, kbar, k, e)
     np.testing.assert_array_equal(dm, ref_dm)
     np.testing.assert_array_equal(dke, ref_dke)
+
+
+@pytest.mark.parametrize("stepwise", [False, True])
+def test_a_contact_set_that_does_not_settle_is_not_converged(separated, monkeypatch, stepwise):
+    """One active-set try per step: where a mesh opens or closes the flags change at that try,
+    the step is not solved. Such periods still repeat (the bound falls below its tolerance in
+    4 periods as with the full iteration): the state is flagged not converged, in the blocks
+    and the stepwise loop alike (periods up to the cap)."""
+    import herringbone.analysis.error_time as error_time
+
+    _, problem, rec, start = separated
+    monkeypatch.setattr(error_time, "MAX_ACTIVE_SET", 1)
+    monkeypatch.setattr(error_time, "MAX_PERIODS", 5)
+    timed = NewmarkSolver(problem, rec, F_MESH).integrate(start.drive, stepwise=stepwise)
+    assert timed.periods == 5 and timed.state.separation.max() > 0.1
+    assert timed.periodicity <= PERIODIC_TOL  # periodic, but with unsolved steps
+    assert not timed.converged and not timed.state.converged
