@@ -127,3 +127,70 @@ def test_a_contact_set_that_does_not_settle_is_not_converged(separated, monkeypa
     assert timed.periods == 5 and timed.state.separation.max() > 0.1
     assert timed.periodicity <= PERIODIC_TOL  # periodic, but with unsolved steps
     assert not timed.converged and not timed.state.converged
+
+
+def _newmark_reference(vl, om2, cd, dt, eta, vel, p0, k, e, kbar, u_s, h):
+    """An independent Newmark (average acceleration) loop over one period, per mode in
+    ``S eta_new = (4/dt^2 + 2c/dt) eta + (4/dt + c) eta' + eta'' + p``, with the exact
+    active-set contact solve; ``u`` (step, mesh) of steps 1..n."""
+    acc = p0 - om2 * eta - cd * vel
+    s = om2 + 2 / dt * cd + 4 / dt**2
+    g = (vl / s) @ vl.T
+    out = []
+    for j in range(1, k.shape[0] + 1):
+        jj = j % k.shape[0]
+        rhs = (4 / dt**2 + 2 * cd / dt) * eta + (4 / dt + cd) * vel + acc
+        a = u_s + vl @ (rhs / s)
+        for _ in range(100):
+            kh = k[jj] * h
+            u = np.linalg.solve(np.eye(kbar.size) - g * (kbar - kh), a + g @ (kh * e[jj]))
+            if ((u > e[jj]) == h).all():
+                break
+            h = u > e[jj]
+        n = kbar * u - np.where(h, k[jj] * (u - e[jj]), 0.0)
+        eta_new = (rhs + vl.T @ n) / s
+        acc_new = 4 / dt**2 * (eta_new - eta) - 4 / dt * vel - acc
+        vel, eta, acc = vel + dt / 2 * (acc + acc_new), eta_new, acc_new
+        out.append(u)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("openings", [
+    [(0, 40, 45)],  # a mesh opens and closes inside one block (steps 33..64)
+    [(1, 65, 70), (2, 33, 34), (0, 1, 2)],  # openings at a block's first step
+    [(0, 0, 3), (3, 250, 256)],  # open at t = 0 and through the period's end
+    [(3, 60, 140)],  # open through whole blocks
+])
+def test_the_blocks_hand_over_at_the_opening_step(openings):
+    """A synthetic 4-mesh, 10-mode structure with the mesh error raised above the deflection
+    over chosen steps: the block recursion equals an independent Newmark loop sample by
+    sample (the same open steps, deflections to round-off), wherever the opening falls in
+    the blocks of 32 steps."""
+    from herringbone.analysis.error_blocks import contact_inverses, integrate_period
+
+    rng = np.random.default_rng(1)
+    n_mesh, m, n = 4, 10, 256
+    vl = rng.normal(size=(n_mesh, m)) * 1e3
+    om2 = (2 * np.pi * rng.uniform(50, 3000, m)) ** 2
+    cd, dt = 0.06 * np.sqrt(om2), 1 / (n * 100.0)
+    kbar, u_s, k = np.ones(n_mesh), np.ones(n_mesh), np.full((n, n_mesh), 0.8)
+    e = np.full((n, n_mesh), -1.0)
+    for mesh, lo, hi in openings:
+        e[lo:hi, mesh] = 3.0
+    rec = ModalBlocks(vl, om2, cd, dt, n)
+    assert rec.b == 32
+    eta, vel = rng.normal(size=m) * 1e-5, np.zeros(m)
+    u0 = u_s + vl @ eta
+    p0 = vl.T @ (kbar * u0 - np.where(u0 > e[0], k[0] * (u0 - e[0]), 0.0))
+    us, ns, fs = (np.empty((n, n_mesh)) for _ in range(3))
+    every = contact_inverses(rec.g, kbar, k, e)
+    integrate_period(rec, rec.state(eta, vel, p0), u0 > e[0], n,
+                     lambda idx: (k[idx], e[idx], tuple(x[idx] for x in every)),
+                     kbar, u_s, us, ns, fs, 30)
+    ref = np.roll(_newmark_reference(vl, om2, cd, dt, eta, vel, p0, k, e, kbar, u_s,
+                                     u0 > e[0]), 1, axis=0)  # step j at index j % n
+    opened = ref <= e
+    for mesh, lo, hi in openings:
+        assert opened[lo:hi, mesh].all()
+    np.testing.assert_array_equal(us <= e, opened)
+    np.testing.assert_allclose(us, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
