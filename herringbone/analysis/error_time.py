@@ -94,6 +94,7 @@ class NewmarkSolver:
 
     def __init__(self, problem: PeriodicProblem, receptance, mesh_frequency: float):
         self.p = problem
+        self.k = self.e = None  # the samples on the integration's grid (where feasible)
         period_s = problem.period / mesh_frequency
         # steps per period: a multiple of the harmonic-balance grid, fine enough that the
         # stiffest mode is resolved to OMEGA_DT (the trapezoidal rule is only neutrally stable
@@ -114,9 +115,8 @@ class NewmarkSolver:
         self.vl = receptance.vphi  # (mesh, mode)
         self.om2 = receptance.omega2
         self.c = receptance.c
-        self.k = self.e = None
-        if not self.feasible:  # the caller keeps its flagged state: sample nothing (at a low
-            return  # mesh frequency the grid is millions of steps, gigabytes of samples)
+        if not self.feasible:  # (the exact count, refined by an integer): sample nothing
+            return
         self._check_memory(problem, mesh_frequency)
         dt = self.dt
         s = np.diag(self.om2 + 4 / dt**2) + (2 / dt) * self.c
@@ -180,7 +180,7 @@ class NewmarkSolver:
         ``stepwise``: the reference loop (one Python step at a time) instead of the block
         recursion of :mod:`herringbone.analysis.error_blocks` (the same steps)."""
         if not self.feasible:
-            raise ValueError(f"{self.n_time} steps a period: too long to integrate")
+            raise ValueError("the period is too long to integrate (feasible is False)")
         p = self.p
         eta, vel = self.start(drive)
         n_mesh = p.kbar.size

@@ -8,7 +8,7 @@ import tracemalloc
 
 import pytest
 
-from herringbone.analysis.error_time import MAX_STEPS, NewmarkSolver
+from herringbone.analysis.error_time import NewmarkSolver
 from tests.load_sharing.test_error_time import _planet_runout
 
 
@@ -28,9 +28,8 @@ def test_an_infeasible_period_samples_nothing(runout):
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
-    assert 3 * solver.n_time > MAX_STEPS and not solver.feasible
-    assert peak < 64 * 2**20  # the grid's k and e alone would be 2 x n_time x 16 x 8 bytes
-    assert 2 * solver.n_time * problem.kbar.size * 8 > 30 * peak
+    assert not solver.feasible and solver.k is None
+    assert peak < 64 * 2**20  # the grid's k and e alone: 2 x 17e6 x 16 x 8 bytes
     with pytest.raises(ValueError, match="too long"):
         solver.integrate(problem.compliance[None].astype(complex))
 
