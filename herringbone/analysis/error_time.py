@@ -37,8 +37,9 @@ periods until the measured periodicity is reached, as in :mod:`ntv.bdf`: after e
 largest change of ``u`` from the previous period ``d_n`` and its contraction ``rho = d_n /
 d_(n-1)`` bound the remaining transient by ``d_n / (1 - rho)``; it must be below
 ``PERIODIC_TOL`` times the dynamic deflection amplitude. ``MAX_PERIODS`` (and ``MAX_STEPS``)
-cap it; the state is then flagged not converged. ``feasible`` is False where three periods
-exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
+cap it; the state is then flagged not converged, as it is where a step's active set still
+changed at its last try (``MAX_ACTIVE_SET``) in the final period. ``feasible`` is False
+where three periods exceed ``MAX_STEPS`` (the caller then keeps the flagged harmonic balance).
 """
 
 from __future__ import annotations
@@ -50,6 +51,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from herringbone.analysis.error_periodic import PeriodicProblem, PeriodicState, analysis
+from herringbone.errors import ConfigError
+from herringbone.limits import memory_budget
 
 REFINE = 2  # at least this many time steps per harmonic-balance sample
 OMEGA_DT = 4.0  # largest omega dt (the stiffest elastic mode)
@@ -91,6 +94,7 @@ class NewmarkSolver:
 
     def __init__(self, problem: PeriodicProblem, receptance, mesh_frequency: float):
         self.p = problem
+        self.k = self.e = None  # the samples on the integration's grid (where feasible)
         period_s = problem.period / mesh_frequency
         # steps per period: a multiple of the harmonic-balance grid, fine enough that the
         # stiffest mode is resolved to OMEGA_DT (the trapezoidal rule is only neutrally stable
@@ -111,6 +115,9 @@ class NewmarkSolver:
         self.vl = receptance.vphi  # (mesh, mode)
         self.om2 = receptance.omega2
         self.c = receptance.c
+        if not self.feasible:  # (the exact count, refined by an integer): sample nothing
+            return
+        self._check_memory(problem, mesh_frequency)
         dt = self.dt
         s = np.diag(self.om2 + 4 / dt**2) + (2 / dt) * self.c
         self.s_inv = np.linalg.inv(s)
@@ -118,6 +125,32 @@ class NewmarkSolver:
         self.g = self.vl @ self.s_inv_b  # (mesh, mesh)
         tau = 2 * np.pi * np.arange(self.n_time) / self.n_time
         self.k, self.e = problem.samples_at(tau)
+
+    def memory_bytes(self) -> int:
+        """Estimated peak bytes of :meth:`integrate`: eight (time, mesh) arrays (the samples
+        ``k``, ``e``; ``u``, ``n``, the contact force and the previous period's ``u``; the
+        temporaries of the sampling and of the spectra) and the all-in-contact step inverses
+        (kept for the period, or a chunk of steps with its temporaries)."""
+        n_mesh = self.p.kbar.size
+        inverses = self.n_time * n_mesh**2 * 8
+        if inverses > INVERSE_BYTES:
+            from herringbone.analysis.error_blocks import CHUNK
+
+            inverses = 3 * CHUNK * n_mesh**2 * 8
+        return 8 * self.n_time * n_mesh * 8 + inverses
+
+    def _check_memory(self, problem: PeriodicProblem, mesh_frequency: float) -> None:
+        """Refuse, in one line, an integration that would not fit in memory."""
+        need, budget = self.memory_bytes(), memory_budget()
+        if need > budget:
+            raise ConfigError(
+                "mesh_frequency",
+                f"the time integration of the separated point at {mesh_frequency:g} Hz "
+                f"({self.n_time:,} steps over the common period of {problem.period} mesh "
+                f"cycles) needs about {need / 2**30:.1f} GiB, more than the memory left to it "
+                f"({budget / 2**30:.1f} GiB: half the available memory, at most what ulimit -v "
+                "leaves); raise the mesh frequency, keep fewer "
+                "members with turning errors, or use --mesh-model ltv (superposition)")
 
     def start(self, drive: np.ndarray):
         """Modal state ``(eta, eta')`` at ``t = 0`` of a periodic drive ``N_n`` (harmonic, mesh)."""
@@ -146,6 +179,8 @@ class NewmarkSolver:
 
         ``stepwise``: the reference loop (one Python step at a time) instead of the block
         recursion of :mod:`herringbone.analysis.error_blocks` (the same steps)."""
+        if not self.feasible:
+            raise ValueError("the period is too long to integrate (feasible is False)")
         p = self.p
         eta, vel = self.start(drive)
         n_mesh = p.kbar.size
@@ -163,11 +198,12 @@ class NewmarkSolver:
             one_period = self._blocks(eta, vel, h, us, ns, fs)
         bound, periods = np.inf, 0
         for periods in range(1, max_periods + 1):
-            one_period()
+            unsettled = one_period()  # steps whose contact set did not settle
             # us holds t = dt..T (index 0 is t = T = 0 of the next period)
             amp = max(float(np.ptp(us, axis=0).max()) / 2, 1e-300)
-            if prev is not None:
-                d = float(np.abs(us - prev).max())
+            if prev is not None:  # (in place: at a long period each array is ~100 MB)
+                np.subtract(prev, us, out=prev)
+                d = float(np.abs(prev, out=prev).max())
                 if d_prev is not None and d_prev > 0:
                     rho = min(d / d_prev, 0.999)
                     bound = d / (1 - rho) / amp
@@ -176,7 +212,7 @@ class NewmarkSolver:
                 d_prev = d
             if progress is not None:
                 progress(periods, bound)
-            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL:
+            if periods >= MIN_PERIODS and bound <= PERIODIC_TOL and not unsettled:
                 break
             if prev is None:
                 prev = us.copy()
@@ -185,7 +221,8 @@ class NewmarkSolver:
         state = PeriodicState(
             deflection=analysis(us, p.size), force=analysis(fs, p.size), drive=analysis(ns, p.size),
             force_samples=fs[::self.refine].copy(), separation=1.0 - (fs > 0).mean(axis=0),
-            iterations=periods, converged=bool(bound <= PERIODIC_TOL), residual=float(bound))
+            iterations=periods, converged=bool(bound <= PERIODIC_TOL and not unsettled),
+            residual=float(bound))
         return TimeState(state, float(bound), periods, state.converged)
 
     def _blocks(self, eta, vel, h, us, ns, fs):
@@ -194,12 +231,13 @@ class NewmarkSolver:
             ModalBlocks,
             contact_inverses,
             integrate_period,
+            period_inverses,
         )
 
         rec = ModalBlocks(self.vl, self.om2, np.diag(self.c), self.dt, self.n_time)
         g, kbar = rec.g, self.p.kbar
         if self.n_time * kbar.size**2 * 8 <= INVERSE_BYTES:  # once for all periods
-            every = contact_inverses(g, kbar, self.k, self.e)
+            every = period_inverses(g, kbar, self.k, self.e)
 
             def chunk(idx):
                 return self.k[idx], self.e[idx], tuple(x[idx] for x in every)
@@ -212,9 +250,10 @@ class NewmarkSolver:
                                                               + self.vl @ eta, 0)), "h": h}
 
         def one_period():
-            state["xi"], state["h"] = integrate_period(
+            state["xi"], state["h"], unsettled = integrate_period(
                 rec, state["xi"], state["h"], self.n_time, chunk, kbar,
                 self.p.torque_deflection, us, ns, fs, MAX_ACTIVE_SET)
+            return unsettled
         return one_period
 
     def _stepwise(self, eta, vel, acc, h, us, ns, fs):
@@ -235,6 +274,7 @@ class NewmarkSolver:
 
         def one_period():
             eta, vel, acc, h, z = st["eta"], st["vel"], st["acc"], st["h"], st["z"]
+            unsettled = 0
             for j in range(self.n_time):
                 jj = (j + 1) % self.n_time
                 kt, et = self.k[jj], self.e[jj]
@@ -250,6 +290,8 @@ class NewmarkSolver:
                     if (h_new == h).all():
                         break
                     h = h_new
+                else:  # the flags still changed at the last try
+                    unsettled += 1
                 f = np.where(h, kt * (u - et), 0.0)
                 n = kbar * u - f
                 if diagonal:
@@ -262,6 +304,7 @@ class NewmarkSolver:
                     z = step @ z + drive_z @ n
                 us[jj], ns[jj], fs[jj] = u, n, f
             st.update(eta=eta, vel=vel, acc=acc, h=h, z=z)
+            return unsettled
         return one_period
 
     def _step_matrices(self):
