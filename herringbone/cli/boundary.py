@@ -16,6 +16,10 @@ USAGE_ERRORS = {
 }
 
 
+#: exit status of an interrupted run (128 + SIGINT)
+INTERRUPTED = 130
+
+
 def _is_click(exc: BaseException, names: set[str]) -> bool:
     return any(
         cls.__name__ in names and cls.__module__.split(".")[0] in ("click", "typer")
@@ -44,7 +48,7 @@ def run(app, argv: list[str] | None) -> int:
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
-        return 130
+        return INTERRUPTED
     except SystemExit as exc:  # --help, study's interrupted exit
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
     except BrokenPipeError:  # `herringbone ... | head`
@@ -61,4 +65,6 @@ def run(app, argv: list[str] | None) -> int:
             print("aborted", file=sys.stderr)
             return 1
         raise
+    if code == INTERRUPTED:  # typer turns KeyboardInterrupt into a returned Exit(130)
+        print("interrupted", file=sys.stderr)
     return code if isinstance(code, int) else 0

@@ -94,3 +94,17 @@ def test_every_format_the_readme_promises(capsys, tmp_path, command, fmt):
         from herringbone.results.io import load_dataset
 
         assert load_dataset(out).sizes
+
+
+def test_an_interrupted_command_says_so(capsys, monkeypatch):
+    """Ctrl-C inside a command: exit 130 and one line "interrupted" (typer returns the
+    interrupt as an exit code 130, which used to exit silently)."""
+    import herringbone.config.io as config_io
+    from herringbone.cli import main
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(config_io, "load_gear_set", interrupt)
+    assert main(["modes", "example:sondkar2012"]) == 130
+    assert capsys.readouterr().err.strip().splitlines()[-1] == "interrupted"
