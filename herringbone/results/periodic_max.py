@@ -66,9 +66,6 @@ def _tables(harmonics: tuple, n: int):
     even, odd : ndarray, shape (TAYLOR_ORDER // 2 + 1, harmonic), (TAYLOR_ORDER // 2 ..)
         ``c_k = Re sum_l Z_l (i l)^k / k!``: ``c_even = even @ Re Z``, ``c_odd = odd @ Im Z``
         (``Re[(a + i b) i^k] = a, -b, -a, b`` for ``k = 0, 1, 2, 3 (mod 4)``).
-    outside : ndarray of int32, shape (n, n)
-        ``outside[i]`` is -1 (all bits set) at the samples of another lobe than sample i's
-        (farther than a quarter wave of the top harmonic), 0 on its own.
     """
     order = np.asarray(harmonics, dtype=float)
     tau = 2 * np.pi * np.arange(n) / n
@@ -81,10 +78,7 @@ def _tables(harmonics: tuple, n: int):
     scale = order[None, :] ** k[:, None] / np.array([factorial(int(j)) for j in k])[:, None]
     even = scale[0::2] * np.where(k[0::2] % 4 == 0, 1.0, -1.0)[:, None]
     odd = scale[1::2] * np.where(k[1::2] % 4 == 1, -1.0, 1.0)[:, None]
-    gap = SAMPLES_PER_HARMONIC // 4
-    lag = np.arange(n)[:, None] - np.arange(n)[None, :]
-    outside = np.where(np.abs((lag + n // 2) % n - n // 2) > gap, -1, 0).astype(np.int32)
-    tables = (basis_t, basis, cos_fine, sin_fine, even, odd, outside)
+    tables = (basis_t, basis, cos_fine, sin_fine, even, odd)
     for table in tables:
         table.flags.writeable = False
     return tables
@@ -130,7 +124,32 @@ def _round_off(n: int) -> float:
     return SAMPLE_ROUND_OFF + 2.0 ** (_key_bits(n) - 22)
 
 
-def _locate(pairs32t, n, basis_t, outside, slack):
+@lru_cache(maxsize=8)
+def _lobe_rows(n: int) -> np.ndarray:
+    """(n, 2 gap + 1) int32: the samples of the lobe around each sample ``i``, ``i + lag``
+    (mod ``n``) for ``|lag| <= gap = SAMPLES_PER_HARMONIC // 4`` (a quarter wave of the top
+    harmonic)."""
+    gap = SAMPLES_PER_HARMONIC // 4
+    rows = (np.arange(n)[:, None] + np.arange(-gap, gap + 1)[None, :]) % n
+    rows = rows.astype(np.int32)
+    rows.flags.writeable = False
+    return rows
+
+
+def _hide_lobe(keys, centre, columns, n):
+    """Zero, in place, the sort keys of the lobe around sample ``centre`` of each column.
+
+    ``keys`` (n, width) time-major, C-contiguous; ``centre`` (width,) sample indices;
+    ``columns`` (width,) int32 ``arange(width)``. One scattered write of ``2 gap + 1``
+    entries a column (cheaper than masking all ``n`` samples, and no transposed read).
+    """
+    at = _lobe_rows(n).take(centre, axis=0)  # (width, 2 gap + 1)
+    at *= keys.shape[1]
+    at += columns[:, None]
+    keys.reshape(-1)[at] = 0
+
+
+def _locate(pairs32t, n, basis_t, slack):
     """The three largest lobes' top samples per series, and the top's vertex offset.
 
     ``pairs32t`` (2 harmonic, series) float32. The samples are kept time-major (time,
@@ -159,7 +178,7 @@ def _locate(pairs32t, n, basis_t, outside, slack):
     # Chunks keep the (time, series) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
     size = n * min(chunk, count)
-    buffer, masked = np.empty(size, np.float32), np.empty(size, np.int32)
+    buffer = np.empty(size, np.float32)
     # The sample index of every entry, written out (a broadcast (n, 1) operand is buffered,
     # twice as slow).
     rows = np.repeat(np.arange(n, dtype=np.int32), min(chunk, count)).reshape(n, -1)
@@ -174,20 +193,19 @@ def _locate(pairs32t, n, basis_t, outside, slack):
         k1 = key.max(axis=0)
         i1 = k1 & index_bits
         # Gathers by flat index (np.take on 1-D is several times cheaper than 2-D indexing).
-        flat, column = wave.reshape(-1), np.arange(width)
+        flat, column = wave.reshape(-1), np.arange(width, dtype=np.int32)
         left[part] = flat.take(((i1 - 1) % n) * width + column)
         right[part] = flat.take(((i1 + 1) % n) * width + column)
-        # The first lobe hidden (key 0) for the competing lobe: ``outside`` is symmetric,
-        # so its rows i1 are the (time,) masks of the columns.
-        other = masked[: n * width].reshape(n, width)
-        np.bitwise_and(key, outside.take(i1, axis=0).T, out=other)
-        k2 = other.max(axis=0)
+        # The first lobe hidden (key 0) for the competing lobe, in place: the samples are
+        # not read again.
+        _hide_lobe(key, i1, column, n)
+        k2 = key.max(axis=0)
         keys[0, part], keys[1, part] = k1, k2
         near = np.flatnonzero((k2 & key_mask).view(np.float32) + slack[part]
                               >= close * (k1 & key_mask).view(np.float32))
         if near.size:  # a third lobe can win only where the second comes this close
-            third = other.take(near, axis=1)
-            third &= outside.take(k2.take(near) & index_bits, axis=0).T
+            third = key.take(near, axis=1)
+            _hide_lobe(third, k2.take(near) & index_bits, np.arange(near.size, dtype=np.int32), n)
             keys[2, lo + near] = third.max(axis=0)
     value = (keys & ~index_bits).view(np.float32)
     offset = _vertex((left.view(np.int32) & ~index_bits).view(np.float32), value[0],
@@ -202,7 +220,7 @@ def _polish(pairs, harmonics, n, tables, sample, offset):
     sample spacings. Returns (series,) values; the series the local polynomial leaves in
     doubt get :func:`refine_from_samples`.
     """
-    _, _, cos_fine, sin_fine, even, odd, _ = tables
+    _, _, cos_fine, sin_fine, even, odd = tables
     top = max(int(np.max(harmonics)), 1)
     quanta = np.rint(offset * QUANTA).astype(np.intp)  # in [-QUANTA/2, QUANTA/2]
     at = (sample * QUANTA + quanta) % (n * QUANTA)
@@ -341,7 +359,7 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     # A lobe outside the refined ones can win only if its largest sample comes within
     # ``slack`` of the best maximum so far (see _curvature_slack and _round_off).
     curvature = _curvature_slack(pairs, harmonics, n)
-    index, value, offset = _locate(pairs.astype(np.float32), n, tables[0], tables[-1],
+    index, value, offset = _locate(pairs.astype(np.float32), n, tables[0],
                                    curvature.astype(np.float32))
     best = _polish(pairs, harmonics, n, tables, index[0], offset)
     slack = curvature + _round_off(n) * value[0]
