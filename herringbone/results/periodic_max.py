@@ -48,6 +48,7 @@ TAYLOR_ORDER = 8  # degree K of the local polynomial
 MODEL_RANGE = 0.06
 STEP_TOL = 1e-4  # l_max |Newton step| below which the stationary value is exact to ~1e-12
 NEWTON_STEPS = 80  # at most, in the fallback
+POLISH_SERIES = 4096  # series per refinement block (its temporaries, ~1 MiB, in cache)
 
 
 @lru_cache(maxsize=8)
@@ -218,8 +219,22 @@ def _polish(pairs, harmonics, n, tables, sample, offset):
 
     ``pairs`` (2 harmonic, series): rows ``Re X_l, Im X_l``. ``offset`` is the vertex in
     sample spacings. Returns (series,) values; the series the local polynomial leaves in
-    doubt get :func:`refine_from_samples`.
+    doubt get :func:`refine_from_samples`. Blocks of :data:`POLISH_SERIES` series: the
+    (Taylor order, series) temporaries stay in cache and their memory is reused.
     """
+    count = sample.size
+    if count <= POLISH_SERIES:
+        return _polish_block(pairs, harmonics, n, tables, sample, offset)
+    best = np.empty(count)
+    for lo in range(0, count, POLISH_SERIES):
+        part = slice(lo, lo + POLISH_SERIES)
+        best[part] = _polish_block(pairs[:, part], harmonics, n, tables, sample[part],
+                                   offset[part])
+    return best
+
+
+def _polish_block(pairs, harmonics, n, tables, sample, offset):
+    """:func:`_polish` of one block of series."""
     _, _, cos_fine, sin_fine, even, odd = tables
     top = max(int(np.max(harmonics)), 1)
     quanta = np.rint(offset * QUANTA).astype(np.intp)  # in [-QUANTA/2, QUANTA/2]
