@@ -49,6 +49,7 @@ MODEL_RANGE = 0.06
 STEP_TOL = 1e-4  # l_max |Newton step| below which the stationary value is exact to ~1e-12
 NEWTON_STEPS = 80  # at most, in the fallback
 POLISH_SERIES = 4096  # series per refinement block (its temporaries, ~1 MiB, in cache)
+BLOCK_CHUNKS = 3  # locate chunks of series per block of the whole computation
 
 
 @lru_cache(maxsize=8)
@@ -365,11 +366,26 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     shape = a.shape[1:]
     if a.size == 0 or harmonics.size == 0:
         return np.zeros(shape)
-    split = np.empty((harmonics.size, 2) + shape)
-    split[:, 0], split[:, 1] = a.real, a.imag
-    pairs = split.reshape(2 * harmonics.size, -1)  # (2 harmonic, series): Re X_l, Im X_l
     n = SAMPLES_PER_HARMONIC * max(int(np.max(harmonics)), 1)
     tables = _tables(tuple(int(h) for h in harmonics), n)
+    if not shape:
+        return _extremes(a[:, None], harmonics, n, tables).reshape(shape)
+    # Blocks along the first axis of about BLOCK_CHUNKS locate chunks of series: every
+    # temporary stays small, in cache and reused (fresh megabyte arrays cost page faults).
+    inner = int(np.prod(shape[1:], dtype=np.int64))
+    rows = max(1, BLOCK_CHUNKS * max(1, CHUNK_VALUES // n) // max(inner, 1))
+    best = np.empty(shape)
+    for lo in range(0, shape[0], rows):
+        part = a[:, lo:lo + rows]
+        best[lo:lo + rows] = _extremes(part, harmonics, n, tables).reshape(part.shape[1:])
+    return best
+
+
+def _extremes(a, harmonics, n, tables):
+    """:func:`periodic_extremes` of ``a`` (harmonic, ...) complex, flattened: (series,)."""
+    split = np.empty((harmonics.size, 2) + a.shape[1:])
+    split[:, 0], split[:, 1] = a.real, a.imag
+    pairs = split.reshape(2 * harmonics.size, -1)  # (2 harmonic, series): Re X_l, Im X_l
     shift = _static_shift(pairs, harmonics)
     # A lobe outside the refined ones can win only if its largest sample comes within
     # ``slack`` of the best maximum so far (see _curvature_slack and _round_off).
@@ -391,7 +407,7 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
                                       slack[more], [index[0, more], index[1, more]])
     if shift is not None:
         best += shift
-    return best.reshape(shape)
+    return best
 
 
 # -- the fallback: damped Newton steps on the waveform itself -------------------------------
