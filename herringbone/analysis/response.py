@@ -153,6 +153,9 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         weights[n_live:, :, 1] = -p_re * op
         out[:, i] = (ab @ weights.reshape(2 * n_live, 2 * n_out)).view(complex)
     n_mesh = phi.shape[0]
+    if n_out == n_mesh:  # mesh deflections alone: subtract in place (no second array)
+        out -= E
+        return out, out[..., n_mesh:]
     deflection = out[..., :n_mesh] - E
     extra = out[..., n_mesh:]
     return deflection, extra
