@@ -62,19 +62,26 @@ def response_dataset(
         k = None  # not a positive constant per mesh: sample the deflection itself
     dte_max = (force_max / k if k is not None
                else periodic_extremes(mesh_deflection, harmonics, axis=1))
+    # Variables built directly (attributes included) and one Dataset call: no per-variable
+    # DataArray round trips afterwards.
+    sweep, per_mesh = ("mesh_frequency", "harmonic", "mesh"), ("mesh_frequency", "mesh")
     data = {
-        "mesh_force": (("mesh_frequency", "harmonic", "mesh"), mesh_force),
-        "mesh_deflection": (("mesh_frequency", "harmonic", "mesh"), mesh_deflection),
-        "force_max": (("mesh_frequency", "mesh"), force_max),
-        "force_rms": (("mesh_frequency", "mesh"), rms(mesh_force, axis=1)),
-        "dynamic_factor": (
-            ("mesh_frequency", "mesh"),
+        "mesh_force": xr.Variable(sweep, mesh_force),
+        "mesh_deflection": xr.Variable(sweep, mesh_deflection),
+        "force_max": xr.Variable(per_mesh, force_max, {
+            "units": "N", "long_name": "maximum dynamic mesh force over a period"}),
+        "force_rms": xr.Variable(per_mesh, rms(mesh_force, axis=1), {
+            "units": "N", "long_name": "RMS dynamic mesh force, sqrt(sum|F_l|^2/2)"}),
+        "dynamic_factor": xr.Variable(
+            per_mesh,
             1.0 + force_max / static_load if static_load > 0 else np.full_like(force_max, np.nan),
         ),
-        "dte_max": (("mesh_frequency", "mesh"), dte_max),
+        "dte_max": xr.Variable(per_mesh, dte_max, {
+            "units": "m", "long_name": "maximum dynamic transmission error"}),
     }
     coords = {
-        "mesh_frequency": np.asarray(mesh_frequency_hz, dtype=float),
+        "mesh_frequency": xr.Variable("mesh_frequency",
+                                      np.asarray(mesh_frequency_hz, dtype=float), {"units": "Hz"}),
         "harmonic": np.asarray(harmonics, dtype=int),
         "mesh": list(meshes.labels),
         "kind": ("mesh", meshes.kind.astype(str)),
@@ -82,10 +89,6 @@ def response_dataset(
         "side": ("mesh", meshes.side.astype(str)),
     }
     ds = xr.Dataset(data, coords=coords)
-    ds["mesh_frequency"].attrs["units"] = "Hz"
-    ds["force_max"].attrs.update(units="N", long_name="maximum dynamic mesh force over a period")
-    ds["force_rms"].attrs.update(units="N", long_name="RMS dynamic mesh force, sqrt(sum|F_l|^2/2)")
-    ds["dte_max"].attrs.update(units="m", long_name="maximum dynamic transmission error")
     ds.attrs.update(
         {
             "gear_set": model.gear_set.name,
