@@ -96,15 +96,22 @@ def test_every_format_the_readme_promises(capsys, tmp_path, command, fmt):
         assert load_dataset(out).sizes
 
 
-def test_an_interrupted_command_says_so(capsys, monkeypatch):
+def test_an_interrupted_command_says_so(capsys):
     """Ctrl-C inside a command: exit 130 and one line "interrupted" (typer returns the
     interrupt as an exit code 130, which used to exit silently)."""
-    import herringbone.config.io as config_io
-    from herringbone.cli import main
+    import typer
 
-    def interrupt(*args, **kwargs):
+    from herringbone.cli.boundary import run
+
+    app = typer.Typer()
+
+    @app.command()
+    def work(n: int = 1):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(config_io, "load_gear_set", interrupt)
-    assert main(["modes", "example:sondkar2012"]) == 130
-    assert capsys.readouterr().err.strip().splitlines()[-1] == "interrupted"
+    @app.command()
+    def other():  # two commands: typer dispatches by name, as herringbone's app does
+        pass
+
+    assert run(app, ["work"]) == 130
+    assert capsys.readouterr().err.strip().splitlines() == ["interrupted"]
