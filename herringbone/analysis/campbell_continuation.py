@@ -103,20 +103,27 @@ class _Stack:
                 self.lt[:, j, :m, :m] = f
                 self.lt[:, j, np.arange(m, size), np.arange(m, size)] = self.om[j, m:]
         self.g_t = _swap(self.g).copy()
+        self.skew = None  # S(W) buffer, see operator
 
     def frame(self, s: int, j=slice(None)):
         """``L^T`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
         return None if self.lt is None else self.lt[s, j]
 
-    def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
-        """``S(W) [a b]`` for real ``ab`` (block, 2 M, k), using the structure of ``S``."""
+    def operator(self, w: float, s: int) -> np.ndarray:
+        """``S(W)`` of speed index ``s`` (block, 2 M, 2 M), written into a buffer reused
+        across speeds (only the speed-dependent blocks change)."""
         n = self.size
-        top, bot = ab[:, :n], ab[:, n:]
-        gyro = w * (self.g @ bot)
-        if lt is None:
-            om = self.om[:, :, None]
-            return np.concatenate([om * bot, -om * top - gyro], axis=1)
-        return np.concatenate([lt @ bot, -(_swap(lt) @ top) - gyro], axis=1)
+        if self.skew is None:
+            self.skew = np.zeros((len(self.indices), 2 * n, 2 * n))
+            if self.lt is None:
+                k = np.arange(n)
+                self.skew[:, k, n + k] = self.om
+                self.skew[:, n + k, k] = -self.om
+        if self.lt is not None:
+            self.skew[:, :n, n:] = self.lt[s]
+            np.negative(_swap(self.lt[s]), out=self.skew[:, n:, :n])
+        np.multiply(self.g, -w, out=self.skew[:, n:, n:])
+        return self.skew
 
     def to_x(self, y: np.ndarray, lt) -> np.ndarray:
         """Rest energy coordinates ``[Omega eta; eta']`` (block, 2 M, k) to ``x``."""
@@ -148,6 +155,16 @@ class _Stack:
         return np.concatenate([y[..., :m, :m], y[..., n:n + m, :m]], axis=-2)
 
 
+_EYE: dict[int, np.ndarray] = {}  # identity matrices by size (read only)
+
+
+def _eye(size: int) -> np.ndarray:
+    if size not in _EYE:
+        _EYE[size] = np.eye(size)
+        _EYE[size].flags.writeable = False
+    return _EYE[size]
+
+
 def _orthonormal(ab: np.ndarray) -> np.ndarray:
     """Make ``[x, conj(x)]`` orthonormal (``x^H x = I``, ``x^T x = 0``), ``ab = [Re x, Im x]``.
 
@@ -155,21 +172,27 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
     m = ab.shape[-1] // 2
-    eye = np.eye(2 * m)
+    eye = _eye(2 * m)
     gram = _swap(ab) @ ab
     d = gram.diagonal(axis1=-2, axis2=-1)
     scale = 1.0 / np.sqrt(d[..., :m] + d[..., m:])  # 1 / |x_k|: unit columns first
     scale = np.concatenate([scale, scale], axis=-1)
-    ab = ab * scale[..., None, :]
-    gram *= scale[..., :, None] * scale[..., None, :]
-    err = np.abs(2.0 * gram - eye).max()
+    gram *= scale[..., :, None]
+    gram *= scale[..., None, :]
+    # step = 3/2 - gram of the unit columns; its departure from 1 is -(2 gram - 1) / 2.
+    step = np.subtract(1.5 * eye, gram, out=gram)
+    dev = step - eye
+    err = 2.0 * max(dev.max(), -dev.min())
     if err > 1e-2:
-        return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
+        ab = ab * scale[..., None, :]
+        return ab @ np.linalg.inv(_swap(np.linalg.cholesky(3.0 * eye - 2.0 * step)))
+    if err <= ORTHO_TOL:
+        return ab * scale[..., None, :]
+    ab = ab @ (scale[..., :, None] * step)  # unit columns and one step in one product
+    err = err * err  # the step leaves about 3/4 err^2
     while err > ORTHO_TOL:
-        ab = ab @ (1.5 * eye - gram)
-        err = err * err  # the step leaves about 3/4 err^2
-        if err > ORTHO_TOL:
-            gram = _swap(ab) @ ab
+        ab = ab @ (1.5 * eye - _swap(ab) @ ab)
+        err = err * err
     return ab
 
 
@@ -210,53 +233,62 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
     clusters were solved) or None when not converged.
     """
     n = st.size
-    lt = st.frame(s)
+    op = st.operator(w, s)
     diag = np.arange(n)
     rot = np.empty((len(st.indices), 2 * n, 2 * n))
     resolved = False
-    for _ in range(MAX_ITER):
-        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
-        taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
-        # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
-        # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
-        # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
-        br, bi = tba - tab, taa + tbb
-        mu = 2.0 * tba[:, diag, diag]
-        floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
-        gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
-        off2 = br * br
-        off2 += bi * bi
-        off2[:, diag, diag] = 0.0
-        big = off2 > floor * floor
-        inv_gap = np.zeros_like(gap)
-        with np.errstate(divide="ignore"):
-            np.divide(1.0, gap, out=inv_gap, where=big)
-        c2 = off2 * inv_gap * inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
-        if (c2 > GAP_RATIO**2).any():  # branches come close: solve each cluster in its subspace
-            b = br + 1j * bi
-            b[:, diag, diag] = mu
-            ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
-            resolved = True
-            continue
-        cr, ci = br * inv_gap, bi * inv_gap
-        inv_conj = 1.0 / (mu[:, None, :] + mu[:, :, None])  # 1 / (mu_k - omega_j)
-        nr, ni = tab + tba, taa - tbb  # -Re N, Im N
-        n2 = nr * nr
-        n2 += ni * ni
-        dr, di = nr * -inv_conj, ni * inv_conj  # D = N_jk / (mu_k - omega_j)
-        second = np.sum(off2 * inv_gap, axis=1) + np.sum(n2 * inv_conj, axis=1)
-        step2 = max(c2.max(), (n2 * inv_conj * inv_conj).max())
-        # x <- x (I + C) + conj(x) D, in real form.
-        cr[:, diag, diag] = 1.0
-        np.add(cr, dr, out=rot[:, :n, :n])
-        np.add(ci, di, out=rot[:, :n, n:])
-        np.subtract(di, ci, out=rot[:, n:, :n])
-        np.subtract(cr, dr, out=rot[:, n:, n:])
-        ab = ab @ rot
-        if (np.abs(second) <= EIG_RTOL * np.abs(mu)).all() and step2 <= VEC_TOL**2:
-            # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
-            return -(mu + second), ab, resolved
-        ab = _orthonormal(ab)
+    with np.errstate(divide="ignore"):  # an exact degenerate pair coupled: gap 0, "close"
+        for _ in range(MAX_ITER):
+            t = _swap(ab) @ (op @ ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
+            taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
+            # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
+            # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
+            # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
+            br, bi = tba - tab, taa + tbb
+            mu = 2.0 * tba[:, diag, diag]
+            floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
+            off2 = br * br
+            off2 += bi * bi
+            off2[:, diag, diag] = 0.0
+            # 1 / (mu_k - mu_j) at (j, k) where the coupling is above round-off, else 0.
+            gap = mu[:, None, :] - mu[:, :, None]
+            np.putmask(gap, off2 <= floor * floor, np.inf)
+            inv_gap = np.divide(1.0, gap, out=gap)
+            c2 = off2 * inv_gap
+            c2 *= inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
+            if c2.max() > GAP_RATIO**2:  # branches come close: solve each cluster in its subspace
+                b = br + 1j * bi
+                b[:, diag, diag] = mu
+                ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
+                resolved = True
+                continue
+            inv_conj = mu[:, None, :] + mu[:, :, None]
+            inv_conj = np.divide(1.0, inv_conj, out=inv_conj)  # 1 / (mu_k - omega_j)
+            nr, ni = tab + tba, taa - tbb  # -Re N, Im N
+            n2 = nr * nr
+            n2 += ni * ni
+            n2 *= inv_conj  # |N_jk|^2 / (mu_k - omega_j)
+            # Accepted when the vector correction and the second-order eigenvalue term are
+            # small (the latter only needed then).
+            done = max(c2.max(), (n2 * inv_conj).max()) <= VEC_TOL**2
+            if done:
+                off2 *= inv_gap
+                off2 += n2
+                second = np.sum(off2, axis=1)
+                done = (np.abs(second) <= EIG_RTOL * np.abs(mu)).all()
+            # x <- x (I + C) + conj(x) D, C = B / gap, D = N_jk / (mu_k - omega_j), in real form.
+            cr, ci = br * inv_gap, bi * inv_gap
+            dr, di = nr * inv_conj, ni * inv_conj  # -Re D, Im D
+            cr[:, diag, diag] = 1.0
+            np.subtract(cr, dr, out=rot[:, :n, :n])
+            np.add(ci, di, out=rot[:, :n, n:])
+            np.subtract(di, ci, out=rot[:, n:, :n])
+            np.add(cr, dr, out=rot[:, n:, n:])
+            ab = ab @ rot
+            if done:
+                # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
+                return -(mu + second), ab, resolved
+            ab = _orthonormal(ab)
     return None
 
 
