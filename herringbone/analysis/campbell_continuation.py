@@ -63,6 +63,14 @@ def _swap(a: np.ndarray) -> np.ndarray:
     return np.swapaxes(a, -1, -2)
 
 
+def _diagonal(a: np.ndarray) -> np.ndarray:
+    """Writable view of the diagonals (..., k) of a C-contiguous (..., k, k) array."""
+    if not a.flags.c_contiguous:  # reshape would copy
+        raise ValueError("a C-contiguous array is needed")
+    k = a.shape[-1]
+    return a.reshape(a.shape[:-2] + (k * k,))[..., :: k + 1]
+
+
 def _real(x: np.ndarray) -> np.ndarray:
     """``[Re x, Im x]`` along the last axis."""
     return np.concatenate([x.real, x.imag], axis=-1)
@@ -234,7 +242,6 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
     """
     n = st.size
     op = st.operator(w, s)
-    diag = np.arange(n)
     rot = np.empty((len(st.indices), 2 * n, 2 * n))
     resolved = False
     with np.errstate(divide="ignore"):  # an exact degenerate pair coupled: gap 0, "close"
@@ -245,11 +252,11 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
             # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
             # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
             br, bi = tba - tab, taa + tbb
-            mu = 2.0 * tba[:, diag, diag]
+            mu = 2.0 * tba.diagonal(axis1=1, axis2=2)
             floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
             off2 = br * br
             off2 += bi * bi
-            off2[:, diag, diag] = 0.0
+            _diagonal(off2)[...] = 0.0
             # 1 / (mu_k - mu_j) at (j, k) where the coupling is above round-off, else 0.
             gap = mu[:, None, :] - mu[:, :, None]
             np.putmask(gap, off2 <= floor * floor, np.inf)
@@ -258,7 +265,7 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
             c2 *= inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
             if c2.max() > GAP_RATIO**2:  # branches come close: solve each cluster in its subspace
                 b = br + 1j * bi
-                b[:, diag, diag] = mu
+                _diagonal(b)[...] = mu
                 ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
                 resolved = True
                 continue
@@ -279,7 +286,7 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
             # x <- x (I + C) + conj(x) D, C = B / gap, D = N_jk / (mu_k - omega_j), in real form.
             cr, ci = br * inv_gap, bi * inv_gap
             dr, di = nr * inv_conj, ni * inv_conj  # -Re D, Im D
-            cr[:, diag, diag] = 1.0
+            _diagonal(cr)[...] = 1.0
             np.subtract(cr, dr, out=rot[:, :n, :n])
             np.add(ci, di, out=rot[:, :n, n:])
             np.subtract(di, ci, out=rot[:, n:, :n])
