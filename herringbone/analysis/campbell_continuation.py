@@ -110,7 +110,6 @@ class _Stack:
                 m = self.sizes[j]
                 self.lt[:, j, :m, :m] = f
                 self.lt[:, j, np.arange(m, size), np.arange(m, size)] = self.om[j, m:]
-        self.g_t = _swap(self.g).copy()
         self.skew = None  # S(W) buffer, see operator
 
     def frame(self, s: int, j=slice(None)):
@@ -324,41 +323,41 @@ def _extrapolation(known: np.ndarray, at: float) -> np.ndarray:
 
 
 def _observe(st: _Stack, w: float, omega, x):
-    """Slopes ``d omega / dW`` (block, M) and unit rest vectors of the converged ``x``
-    (block, 2 M, 2 M) at ``omega`` (block, M), in real arithmetic.
+    """Slopes ``d omega / dW`` (block, M) of the converged ``x`` (block, 2 M, 2 M) at
+    ``omega`` (block, M), in real arithmetic, and the rest vectors for :func:`_mac`.
 
-    The vectors come back branch-major, ``(block, [Re | Im] column, row)``, for
-    :func:`_mac`.
+    The rest vectors ``y`` (block, 2 M, 2 M), ``[Re | Im]`` columns as ``x``, are not
+    normalised: their squared norms (block, M) come with them. With the carrier held ``y``
+    is ``x`` itself (not copied).
     """
     n = st.size
-    xt = np.ascontiguousarray(_swap(x))
-    bot = xt[:, :, n:]  # eta' = x_bot
+    re, im = x[:, n:, :n], x[:, n:, n:]  # eta' = x_bot, rows by branch
     if st.lt is None:  # -2 u^T g v of y_2 = u + i v (g skew) over |y|^2, as the reference
-        y = xt
-        norm2 = _fold(np.sum(y * y, axis=2))
-        slope = -2 * np.sum(bot[:, :n] * (bot[:, n:] @ st.g_t), axis=2) / norm2
+        y = x
+        norm2 = _fold(np.sum(x * x, axis=1))
+        slope = -2 * np.sum(re * (st.g @ im), axis=1) / norm2
     else:  # eta = eta' / (i omega) of an eigenvector (no solve with L^T)
-        om2 = np.concatenate([omega, omega], axis=1)[:, :, None]
-        eta = np.concatenate([bot[:, n:], -bot[:, :n]], axis=1) / om2  # [Re eta | Im eta]
-        eg = 2 * np.sum(eta[:, :n] * (eta[:, n:] @ st.g_t), axis=2)  # eta^H g eta = i eg
-        ek = _fold(np.sum(eta * (eta @ st.k2), axis=2))  # eta^H k2 eta (k2 symmetric)
-        e2 = _fold(np.sum(eta * eta, axis=2))
+        om2 = np.concatenate([omega, omega], axis=1)[:, None, :]
+        eta = np.concatenate([im, -re], axis=2) / om2  # [Re eta | Im eta]
+        eg = 2 * np.sum(eta[:, :, :n] * (st.g @ eta[:, :, n:]), axis=1)  # eta^H g eta = i eg
+        ek = _fold(np.sum(eta * (st.k2 @ eta), axis=1))  # eta^H k2 eta (k2 symmetric)
+        e2 = _fold(np.sum(eta * eta, axis=1))
         # d omega / dW = (2 W ek - omega eg) / (2 omega e2 + W eg), from
         # eta^H (-omega^2 + i omega W g + K(W)) eta = 0 differentiated in W.
         slope = (2 * w * ek - omega * eg) / (2 * omega * e2 + w * eg)
-        y = np.concatenate([st.om[:, None, :] * eta, bot], axis=2)  # [Omega eta; eta']
-        norm2 = _fold(np.sum(y * y, axis=2))
-    y /= np.sqrt(np.concatenate([norm2, norm2], axis=1))[:, :, None]
-    return slope, y
+        y = np.concatenate([st.om[:, :, None] * eta, x[:, n:]], axis=1)  # [Omega eta; eta']
+        norm2 = _fold(np.sum(y * y, axis=1))
+    return slope, (y, norm2)
 
 
-def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``|a_k^H b_k|^2`` (block, M) of unit vectors from :func:`_observe`."""
-    n = a.shape[1] // 2
-    aa, ab, ba, bb = a[:, :n], a[:, n:], b[:, :n], b[:, n:]
-    re = np.sum(aa * ba + ab * bb, axis=2)
-    im = np.sum(aa * bb - ab * ba, axis=2)
-    return re * re + im * im
+def _mac(a, b) -> np.ndarray:
+    """``|a_k^H b_k|^2 / (|a_k|^2 |b_k|^2)`` (block, M) of vectors from :func:`_observe`."""
+    (a, na), (b, nb) = a, b
+    n = a.shape[2] // 2
+    aa, ab, ba, bb = a[:, :, :n], a[:, :, n:], b[:, :, :n], b[:, :, n:]
+    re = _fold(np.sum(a * b, axis=1))
+    im = np.sum(aa * bb - ab * ba, axis=1)
+    return (re * re + im * im) / (na * nb)
 
 
 def _fold(v: np.ndarray) -> np.ndarray:
@@ -418,7 +417,8 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
         slope0.append(sl)
     xs[0] = _real(st.to_x(y0, st.frame(0)))
     slope = np.empty((steps, nb, n))
-    y_prev = np.ascontiguousarray(_swap(_real(y0)))  # unit, branch-major (as _observe)
+    y_prev = _real(y0)  # rest vectors as _observe's
+    y_prev = (y_prev, _fold(np.sum(y_prev * y_prev, axis=1)))
     min_mac = np.ones((nb, n))
     tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
     tick()
