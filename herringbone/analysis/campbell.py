@@ -79,6 +79,17 @@ def check_speeds(speed_rpm, field: str = "speed_rpm") -> np.ndarray:
     return s
 
 
+def _largest_share(names, weight: np.ndarray) -> list:
+    """Per branch, the name (of ``names``, one per mode) with the largest summed ``weight``
+    (mode, branch); ties go to the name met first."""
+    names = np.asarray(names)
+    _, first, group = np.unique(names, return_index=True, return_inverse=True)
+    order = np.argsort(first)  # groups by first appearance
+    sums = np.zeros((first.size, weight.shape[1]))
+    np.add.at(sums, np.argsort(order)[group.ravel()], weight)  # in mode order, as a loop
+    return names[first[order]][np.argmax(sums, axis=0)].tolist()
+
+
 def _branch_labels(basis: ModalBasis, index: int, z0: np.ndarray):
     """Family, symmetry, dominant rest mode and tilting energy share of each branch."""
     model = basis.model
@@ -101,16 +112,8 @@ def _branch_labels(basis: ModalBasis, index: int, z0: np.ndarray):
             if not (same and dominant[j] < dominant[j - 1]):
                 break
             dominant[[j - 1, j]] = dominant[[j, j - 1]]
-    families, symmetries = [], []
-    for k in range(z0.shape[1]):
-        shares = {}
-        for j, fam in enumerate(basis.family[b]):
-            shares[fam] = shares.get(fam, 0.0) + weight[j, k]
-        families.append(max(shares, key=shares.get))
-        sym = {}
-        for j, name in enumerate(basis.symmetry[b]):
-            sym[name] = sym.get(name, 0.0) + weight[j, k]
-        symmetries.append(max(sym, key=sym.get))
+    families = _largest_share(basis.family[b], weight)
+    symmetries = _largest_share(basis.symmetry[b], weight)
     q = basis.phi[:, b] @ z0[:m]  # (dof, branch)
     tilt = model.dofs.select(dofs=("theta_x", "theta_y"))
     mq = model.M @ q
