@@ -162,14 +162,15 @@ class _Stack:
         return np.concatenate([y[..., :m, :m], y[..., n:n + m, :m]], axis=-2)
 
 
-_EYE: dict[int, np.ndarray] = {}  # identity matrices by size (read only)
+_EYE: dict[tuple, np.ndarray] = {}  # scaled identity matrices by size (read only)
 
 
-def _eye(size: int) -> np.ndarray:
-    if size not in _EYE:
-        _EYE[size] = np.eye(size)
-        _EYE[size].flags.writeable = False
-    return _EYE[size]
+def _eye(size: int, value: float = 1.0) -> np.ndarray:
+    key = (size, value)
+    if key not in _EYE:
+        _EYE[key] = value * np.eye(size)
+        _EYE[key].flags.writeable = False
+    return _EYE[key]
 
 
 def _orthonormal(ab: np.ndarray) -> np.ndarray:
@@ -187,7 +188,7 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     gram *= scale[..., :, None]
     gram *= scale[..., None, :]
     # step = 3/2 - gram of the unit columns; its departure from 1 is -(2 gram - 1) / 2.
-    step = np.subtract(1.5 * eye, gram, out=gram)
+    step = np.subtract(_eye(2 * m, 1.5), gram, out=gram)
     dev = step - eye
     err = 2.0 * max(dev.max(), -dev.min())
     if err > 1e-2:
@@ -198,7 +199,7 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     ab = ab @ (scale[..., :, None] * step)  # unit columns and one step in one product
     err = err * err  # the step leaves about 3/4 err^2
     while err > ORTHO_TOL:
-        ab = ab @ (1.5 * eye - _swap(ab) @ ab)
+        ab = ab @ (_eye(2 * m, 1.5) - _swap(ab) @ ab)
         err = err * err
     return ab
 
