@@ -110,22 +110,18 @@ class _Stack:
                 m = self.sizes[j]
                 self.lt[:, j, :m, :m] = f
                 self.lt[:, j, np.arange(m, size), np.arange(m, size)] = self.om[j, m:]
-        self.skew = None  # S(W) buffer, see operator
+        self.skew = np.zeros((nb, 2 * size, 2 * size))  # S(W), see operator
+        if self.lt is None:
+            k = np.arange(size)
+            self.skew[:, k, size + k], self.skew[:, size + k, k] = self.om, -self.om
 
     def frame(self, s: int, j=slice(None)):
         """``L^T`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
         return None if self.lt is None else self.lt[s, j]
 
     def operator(self, w: float, s: int) -> np.ndarray:
-        """``S(W)`` of speed index ``s`` (block, 2 M, 2 M), written into a buffer reused
-        across speeds (only the speed-dependent blocks change)."""
+        """``S(W)`` (block, 2 M, 2 M) of speed index ``s``, in a buffer reused across speeds."""
         n = self.size
-        if self.skew is None:
-            self.skew = np.zeros((len(self.indices), 2 * n, 2 * n))
-            if self.lt is None:
-                k = np.arange(n)
-                self.skew[:, k, n + k] = self.om
-                self.skew[:, n + k, k] = -self.om
         if self.lt is not None:
             self.skew[:, :n, n:] = self.lt[s]
             np.negative(_swap(self.lt[s]), out=self.skew[:, n:, :n])
@@ -162,17 +158,6 @@ class _Stack:
         return np.concatenate([y[..., :m, :m], y[..., n:n + m, :m]], axis=-2)
 
 
-_EYE: dict[tuple, np.ndarray] = {}  # scaled identity matrices by size (read only)
-
-
-def _eye(size: int, value: float = 1.0) -> np.ndarray:
-    key = (size, value)
-    if key not in _EYE:
-        _EYE[key] = value * np.eye(size)
-        _EYE[key].flags.writeable = False
-    return _EYE[key]
-
-
 def _orthonormal(ab: np.ndarray) -> np.ndarray:
     """Make ``[x, conj(x)]`` orthonormal (``x^H x = I``, ``x^T x = 0``), ``ab = [Re x, Im x]``.
 
@@ -180,7 +165,8 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     only; each squares the error) when ``ab`` is nearly so, else Cholesky QR (order kept).
     """
     m = ab.shape[-1] // 2
-    eye = _eye(2 * m)
+    eye = np.eye(2 * m)
+    eye15 = 1.5 * eye
     gram = _swap(ab) @ ab
     d = gram.diagonal(axis1=-2, axis2=-1)
     scale = 1.0 / np.sqrt(d[..., :m] + d[..., m:])  # 1 / |x_k|: unit columns first
@@ -188,7 +174,7 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     gram *= scale[..., :, None]
     gram *= scale[..., None, :]
     # step = 3/2 - gram of the unit columns; its departure from 1 is -(2 gram - 1) / 2.
-    step = np.subtract(_eye(2 * m, 1.5), gram, out=gram)
+    step = np.subtract(eye15, gram, out=gram)
     dev = step - eye
     err = 2.0 * max(dev.max(), -dev.min())
     if err > 1e-2:
@@ -199,7 +185,7 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     ab = ab @ (scale[..., :, None] * step)  # unit columns and one step in one product
     err = err * err  # the step leaves about 3/4 err^2
     while err > ORTHO_TOL:
-        ab = ab @ (_eye(2 * m, 1.5) - _swap(ab) @ ab)
+        ab = ab @ (eye15 - _swap(ab) @ ab)
         err = err * err
     return ab
 
@@ -275,8 +261,7 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
             n2 = nr * nr
             n2 += ni * ni
             n2 *= inv_conj  # |N_jk|^2 / (mu_k - omega_j)
-            # Accepted when the vector correction and the second-order eigenvalue term are
-            # small (the latter only needed then).
+            # Accepted: small vector correction, then small second-order eigenvalue term.
             done = max(c2.max(), (n2 * inv_conj).max()) <= VEC_TOL**2
             if done:
                 off2 *= inv_gap
