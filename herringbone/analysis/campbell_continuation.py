@@ -63,6 +63,14 @@ def _swap(a: np.ndarray) -> np.ndarray:
     return np.swapaxes(a, -1, -2)
 
 
+def _diagonal(a: np.ndarray) -> np.ndarray:
+    """Writable view of the diagonals (..., k) of a C-contiguous (..., k, k) array."""
+    if not a.flags.c_contiguous:  # reshape would copy
+        raise ValueError("a C-contiguous array is needed")
+    k = a.shape[-1]
+    return a.reshape(a.shape[:-2] + (k * k,))[..., :: k + 1]
+
+
 def _real(x: np.ndarray) -> np.ndarray:
     """``[Re x, Im x]`` along the last axis."""
     return np.concatenate([x.real, x.imag], axis=-1)
@@ -102,21 +110,23 @@ class _Stack:
                 m = self.sizes[j]
                 self.lt[:, j, :m, :m] = f
                 self.lt[:, j, np.arange(m, size), np.arange(m, size)] = self.om[j, m:]
-        self.g_t = _swap(self.g).copy()
+        self.skew = np.zeros((nb, 2 * size, 2 * size))  # S(W), see operator
+        if self.lt is None:
+            k = np.arange(size)
+            self.skew[:, k, size + k], self.skew[:, size + k, k] = self.om, -self.om
 
     def frame(self, s: int, j=slice(None)):
         """``L^T`` of speed index ``s`` (blocks ``j``), or None with the carrier held."""
         return None if self.lt is None else self.lt[s, j]
 
-    def apply(self, w: float, lt, ab: np.ndarray) -> np.ndarray:
-        """``S(W) [a b]`` for real ``ab`` (block, 2 M, k), using the structure of ``S``."""
+    def operator(self, w: float, s: int) -> np.ndarray:
+        """``S(W)`` (block, 2 M, 2 M) of speed index ``s``, in a buffer reused across speeds."""
         n = self.size
-        top, bot = ab[:, :n], ab[:, n:]
-        gyro = w * (self.g @ bot)
-        if lt is None:
-            om = self.om[:, :, None]
-            return np.concatenate([om * bot, -om * top - gyro], axis=1)
-        return np.concatenate([lt @ bot, -(_swap(lt) @ top) - gyro], axis=1)
+        if self.lt is not None:
+            self.skew[:, :n, n:] = self.lt[s]
+            np.negative(_swap(self.lt[s]), out=self.skew[:, n:, :n])
+        np.multiply(self.g, -w, out=self.skew[:, n:, n:])
+        return self.skew
 
     def to_x(self, y: np.ndarray, lt) -> np.ndarray:
         """Rest energy coordinates ``[Omega eta; eta']`` (block, 2 M, k) to ``x``."""
@@ -156,20 +166,27 @@ def _orthonormal(ab: np.ndarray) -> np.ndarray:
     """
     m = ab.shape[-1] // 2
     eye = np.eye(2 * m)
+    eye15 = 1.5 * eye
     gram = _swap(ab) @ ab
     d = gram.diagonal(axis1=-2, axis2=-1)
     scale = 1.0 / np.sqrt(d[..., :m] + d[..., m:])  # 1 / |x_k|: unit columns first
     scale = np.concatenate([scale, scale], axis=-1)
-    ab = ab * scale[..., None, :]
-    gram *= scale[..., :, None] * scale[..., None, :]
-    err = np.abs(2.0 * gram - eye).max()
+    gram *= scale[..., :, None]
+    gram *= scale[..., None, :]
+    # step = 3/2 - gram of the unit columns; its departure from 1 is -(2 gram - 1) / 2.
+    step = np.subtract(eye15, gram, out=gram)
+    dev = step - eye
+    err = 2.0 * max(dev.max(), -dev.min())
     if err > 1e-2:
-        return ab @ np.linalg.inv(_swap(np.linalg.cholesky(2.0 * gram)))
+        ab = ab * scale[..., None, :]
+        return ab @ np.linalg.inv(_swap(np.linalg.cholesky(3.0 * eye - 2.0 * step)))
+    if err <= ORTHO_TOL:
+        return ab * scale[..., None, :]
+    ab = ab @ (scale[..., :, None] * step)  # unit columns and one step in one product
+    err = err * err  # the step leaves about 3/4 err^2
     while err > ORTHO_TOL:
-        ab = ab @ (1.5 * eye - gram)
-        err = err * err  # the step leaves about 3/4 err^2
-        if err > ORTHO_TOL:
-            gram = _swap(ab) @ ab
+        ab = ab @ (eye15 - _swap(ab) @ ab)
+        err = err * err
     return ab
 
 
@@ -210,53 +227,60 @@ def _refine(st: _Stack, s: int, w: float, ab, prev_x, f_pred):
     clusters were solved) or None when not converged.
     """
     n = st.size
-    lt = st.frame(s)
-    diag = np.arange(n)
+    op = st.operator(w, s)
     rot = np.empty((len(st.indices), 2 * n, 2 * n))
     resolved = False
-    for _ in range(MAX_ITER):
-        t = _swap(ab) @ st.apply(w, lt, ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
-        taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
-        # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
-        # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
-        # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
-        br, bi = tba - tab, taa + tbb
-        mu = 2.0 * tba[:, diag, diag]
-        floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
-        gap = mu[:, None, :] - mu[:, :, None]  # mu_k - mu_j at (j, k)
-        off2 = br * br
-        off2 += bi * bi
-        off2[:, diag, diag] = 0.0
-        big = off2 > floor * floor
-        inv_gap = np.zeros_like(gap)
-        with np.errstate(divide="ignore"):
-            np.divide(1.0, gap, out=inv_gap, where=big)
-        c2 = off2 * inv_gap * inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
-        if (c2 > GAP_RATIO**2).any():  # branches come close: solve each cluster in its subspace
-            b = br + 1j * bi
-            b[:, diag, diag] = mu
-            ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
-            resolved = True
-            continue
-        cr, ci = br * inv_gap, bi * inv_gap
-        inv_conj = 1.0 / (mu[:, None, :] + mu[:, :, None])  # 1 / (mu_k - omega_j)
-        nr, ni = tab + tba, taa - tbb  # -Re N, Im N
-        n2 = nr * nr
-        n2 += ni * ni
-        dr, di = nr * -inv_conj, ni * inv_conj  # D = N_jk / (mu_k - omega_j)
-        second = np.sum(off2 * inv_gap, axis=1) + np.sum(n2 * inv_conj, axis=1)
-        step2 = max(c2.max(), (n2 * inv_conj * inv_conj).max())
-        # x <- x (I + C) + conj(x) D, in real form.
-        cr[:, diag, diag] = 1.0
-        np.add(cr, dr, out=rot[:, :n, :n])
-        np.add(ci, di, out=rot[:, :n, n:])
-        np.subtract(di, ci, out=rot[:, n:, :n])
-        np.subtract(cr, dr, out=rot[:, n:, n:])
-        ab = ab @ rot
-        if (np.abs(second) <= EIG_RTOL * np.abs(mu)).all() and step2 <= VEC_TOL**2:
-            # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
-            return -(mu + second), ab, resolved
-        ab = _orthonormal(ab)
+    with np.errstate(divide="ignore"):  # an exact degenerate pair coupled: gap 0, "close"
+        for _ in range(MAX_ITER):
+            t = _swap(ab) @ (op @ ab)  # [a b]^T S [a b], (block, 2 M, 2 M), skew
+            taa, tab, tba, tbb = t[:, :n, :n], t[:, :n, n:], t[:, n:, :n], t[:, n:, n:]
+            # B = x^H H x (H = i S, x = a + i b): Re B = tba - tab, Im B = taa + tbb; the
+            # coupling to the conjugates N = x^T H x: Re N = -(tab + tba), Im N = taa - tbb.
+            # t is skew, so mu = diag(Re B) = 2 diag(tba) and diag(Im B) = 0.
+            br, bi = tba - tab, taa + tbb
+            mu = 2.0 * tba.diagonal(axis1=1, axis2=2)
+            floor = COUPLING_FLOOR * np.abs(mu).max(axis=1)[:, None, None]
+            off2 = br * br
+            off2 += bi * bi
+            _diagonal(off2)[...] = 0.0
+            # 1 / (mu_k - mu_j) at (j, k) where the coupling is above round-off, else 0.
+            gap = mu[:, None, :] - mu[:, :, None]
+            np.putmask(gap, off2 <= floor * floor, np.inf)
+            inv_gap = np.divide(1.0, gap, out=gap)
+            c2 = off2 * inv_gap
+            c2 *= inv_gap  # |C_jk|^2, C = B_jk / (mu_k - mu_j)
+            if c2.max() > GAP_RATIO**2:  # branches come close: solve each cluster in its subspace
+                b = br + 1j * bi
+                _diagonal(b)[...] = mu
+                ab = _solve_close(st, s, ab, b, c2 > GAP_RATIO**2, prev_x, f_pred)
+                resolved = True
+                continue
+            inv_conj = mu[:, None, :] + mu[:, :, None]
+            inv_conj = np.divide(1.0, inv_conj, out=inv_conj)  # 1 / (mu_k - omega_j)
+            nr, ni = tab + tba, taa - tbb  # -Re N, Im N
+            n2 = nr * nr
+            n2 += ni * ni
+            n2 *= inv_conj  # |N_jk|^2 / (mu_k - omega_j)
+            # Accepted: small vector correction, then small second-order eigenvalue term.
+            done = max(c2.max(), (n2 * inv_conj).max()) <= VEC_TOL**2
+            if done:
+                off2 *= inv_gap
+                off2 += n2
+                second = np.sum(off2, axis=1)
+                done = (np.abs(second) <= EIG_RTOL * np.abs(mu)).all()
+            # x <- x (I + C) + conj(x) D, C = B / gap, D = N_jk / (mu_k - omega_j), in real form.
+            cr, ci = br * inv_gap, bi * inv_gap
+            dr, di = nr * inv_conj, ni * inv_conj  # -Re D, Im D
+            _diagonal(cr)[...] = 1.0
+            np.subtract(cr, dr, out=rot[:, :n, :n])
+            np.add(ci, di, out=rot[:, :n, n:])
+            np.subtract(di, ci, out=rot[:, n:, :n])
+            np.add(cr, dr, out=rot[:, n:, n:])
+            ab = ab @ rot
+            if done:
+                # Vectors orthonormal to ~step^2; the next speed's predictor is made orthonormal.
+                return -(mu + second), ab, resolved
+            ab = _orthonormal(ab)
     return None
 
 
@@ -285,41 +309,41 @@ def _extrapolation(known: np.ndarray, at: float) -> np.ndarray:
 
 
 def _observe(st: _Stack, w: float, omega, x):
-    """Slopes ``d omega / dW`` (block, M) and unit rest vectors of the converged ``x``
-    (block, 2 M, 2 M) at ``omega`` (block, M), in real arithmetic.
+    """Slopes ``d omega / dW`` (block, M) of the converged ``x`` (block, 2 M, 2 M) at
+    ``omega`` (block, M), in real arithmetic, and the rest vectors for :func:`_mac`.
 
-    The vectors come back branch-major, ``(block, [Re | Im] column, row)``, for
-    :func:`_mac`.
+    The rest vectors ``y`` (block, 2 M, 2 M), ``[Re | Im]`` columns as ``x``, are not
+    normalised: their squared norms (block, M) come with them. With the carrier held ``y``
+    is ``x`` itself (not copied).
     """
     n = st.size
-    xt = np.ascontiguousarray(_swap(x))
-    bot = xt[:, :, n:]  # eta' = x_bot
+    re, im = x[:, n:, :n], x[:, n:, n:]  # eta' = x_bot, rows by branch
     if st.lt is None:  # -2 u^T g v of y_2 = u + i v (g skew) over |y|^2, as the reference
-        y = xt
-        norm2 = _fold(np.sum(y * y, axis=2))
-        slope = -2 * np.sum(bot[:, :n] * (bot[:, n:] @ st.g_t), axis=2) / norm2
+        y = x
+        norm2 = _fold(np.sum(x * x, axis=1))
+        slope = -2 * np.sum(re * (st.g @ im), axis=1) / norm2
     else:  # eta = eta' / (i omega) of an eigenvector (no solve with L^T)
-        om2 = np.concatenate([omega, omega], axis=1)[:, :, None]
-        eta = np.concatenate([bot[:, n:], -bot[:, :n]], axis=1) / om2  # [Re eta | Im eta]
-        eg = 2 * np.sum(eta[:, :n] * (eta[:, n:] @ st.g_t), axis=2)  # eta^H g eta = i eg
-        ek = _fold(np.sum(eta * (eta @ st.k2), axis=2))  # eta^H k2 eta (k2 symmetric)
-        e2 = _fold(np.sum(eta * eta, axis=2))
+        om2 = np.concatenate([omega, omega], axis=1)[:, None, :]
+        eta = np.concatenate([im, -re], axis=2) / om2  # [Re eta | Im eta]
+        eg = 2 * np.sum(eta[:, :, :n] * (st.g @ eta[:, :, n:]), axis=1)  # eta^H g eta = i eg
+        ek = _fold(np.sum(eta * (st.k2 @ eta), axis=1))  # eta^H k2 eta (k2 symmetric)
+        e2 = _fold(np.sum(eta * eta, axis=1))
         # d omega / dW = (2 W ek - omega eg) / (2 omega e2 + W eg), from
         # eta^H (-omega^2 + i omega W g + K(W)) eta = 0 differentiated in W.
         slope = (2 * w * ek - omega * eg) / (2 * omega * e2 + w * eg)
-        y = np.concatenate([st.om[:, None, :] * eta, bot], axis=2)  # [Omega eta; eta']
-        norm2 = _fold(np.sum(y * y, axis=2))
-    y /= np.sqrt(np.concatenate([norm2, norm2], axis=1))[:, :, None]
-    return slope, y
+        y = np.concatenate([st.om[:, :, None] * eta, x[:, n:]], axis=1)  # [Omega eta; eta']
+        norm2 = _fold(np.sum(y * y, axis=1))
+    return slope, (y, norm2)
 
 
-def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``|a_k^H b_k|^2`` (block, M) of unit vectors from :func:`_observe`."""
-    n = a.shape[1] // 2
-    aa, ab, ba, bb = a[:, :n], a[:, n:], b[:, :n], b[:, n:]
-    re = np.sum(aa * ba + ab * bb, axis=2)
-    im = np.sum(aa * bb - ab * ba, axis=2)
-    return re * re + im * im
+def _mac(a, b) -> np.ndarray:
+    """``|a_k^H b_k|^2 / (|a_k|^2 |b_k|^2)`` (block, M) of vectors from :func:`_observe`."""
+    (a, na), (b, nb) = a, b
+    n = a.shape[2] // 2
+    aa, ab, ba, bb = a[:, :, :n], a[:, :, n:], b[:, :, :n], b[:, :, n:]
+    re = _fold(np.sum(a * b, axis=1))
+    im = np.sum(aa * bb - ab * ba, axis=1)
+    return (re * re + im * im) / (na * nb)
 
 
 def _fold(v: np.ndarray) -> np.ndarray:
@@ -379,7 +403,8 @@ def continuation_blocks(basis: ModalBasis, speeds: np.ndarray, on_step=None) -> 
         slope0.append(sl)
     xs[0] = _real(st.to_x(y0, st.frame(0)))
     slope = np.empty((steps, nb, n))
-    y_prev = np.ascontiguousarray(_swap(_real(y0)))  # unit, branch-major (as _observe)
+    y_prev = _real(y0)  # rest vectors as _observe's
+    y_prev = (y_prev, _fold(np.sum(y_prev * y_prev, axis=1)))
     min_mac = np.ones((nb, n))
     tick = (lambda: [on_step() for _ in indices]) if on_step is not None else (lambda: None)
     tick()
