@@ -89,7 +89,8 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
                 state = _unsolved(solver, start if guess is None else guess)
             else:  # a continued start that fails is retried from a superposition in contact
                 state = solver.solve(guess, retry=not opens)
-            state, how, periodicity = _fallback(problem, solver, state, receptance, freq)
+            state, how, periodicity = _fallback(problem, solver, state, receptance, freq,
+                                                _period_note(progress, i, len(f)))
             guess = state.deflection if state.converged else None
             states.append(state)
             methods.append(how)
@@ -97,6 +98,8 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             sensors.append(np.einsum("hrm,hm->hr", t, state.drive[1:]))
             if progress is not None:
                 progress(i + 1, len(f))
+                if hasattr(progress, "note"):
+                    progress.note(None)  # the point's integration is done
     return states, np.array(sensors), methods, np.array(periodicities)
 
 
@@ -112,13 +115,28 @@ def _unsolved(solver: PeriodicSolver, x: np.ndarray) -> PeriodicState:
                          0, False, math.nan)
 
 
-def _fallback(problem, solver, state, receptance, freq):
+def _period_note(progress, i: int, n: int):
+    """``note(periods, bound)`` for the time integration of point ``i``: the progress
+    object's ``note`` (the CLI's bar) where it has one, else None."""
+    note = getattr(progress, "note", None)
+    if note is None:
+        return None
+
+    def period(periods: int, bound: float) -> None:
+        shown = f"{bound:.0e}" if math.isfinite(bound) else "-"
+        note(f"point {i + 1}/{n} integrating: period {periods}, periodicity {shown}")
+
+    return period
+
+
+def _fallback(problem, solver, state, receptance, freq, note=None):
     """Where the harmonic balance did not converge: time integration to the periodic state
     (:mod:`herringbone.analysis.error_time`) from it; where that is not periodic to its
     tolerance, harmonic balance again from the integrated state. A periodic integration is
     kept: it resolves the contact kinks on its fine step, which the harmonic balance truncates
-    at ``H`` mesh harmonics. Returns the state, its method and the measured periodicity (NaN
-    where no time integration ran)."""
+    at ``H`` mesh harmonics. ``note(periods, bound)`` follows the integration period by
+    period. Returns the state, its method and the measured periodicity (NaN where no time
+    integration ran)."""
     if state.converged:
         return state, "harmonic balance", math.nan
     integrator = NewmarkSolver(problem, receptance, freq)
@@ -126,7 +144,7 @@ def _fallback(problem, solver, state, receptance, freq):
         if state.iterations == 0 and problem.n_time <= LONG_PERIOD_SAMPLES:  # a start only:
             state = solver.solve(state.deflection)  # the harmonic balance is all there is
         return state, "harmonic balance", math.nan
-    timed = integrator.integrate(state.drive)
+    timed = integrator.integrate(state.drive, progress=note)
     if timed.converged or problem.n_time > LONG_PERIOD_SAMPLES:  # (Newton stalls at that size)
         return timed.state, "time integration", timed.periodicity
     refined = solver.solve(timed.state.deflection, retry=False)  # the superposition failed

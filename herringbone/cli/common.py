@@ -220,9 +220,25 @@ def check_outputs(fmt: Format, out: Path | None, plot: Path | None = None) -> No
     check_plot_path(plot)
 
 
+class _ProgressBar:
+    """``progress(done, total)``; ``progress.note(text)`` shows what one long step is doing
+    beside the description (analyses that look for ``note`` call it, others ignore it)."""
+
+    def __init__(self, bar, task, description: str):
+        self._bar, self._task, self._description = bar, task, description
+
+    def __call__(self, done, total) -> None:
+        self._bar.update(self._task, completed=done, total=total)
+
+    def note(self, text: str | None) -> None:
+        self._bar.update(self._task, description=(
+            f"{self._description} ({text})" if text else self._description))
+
+
 @contextmanager
 def progress_callback(description: str) -> Iterator[Callable[[int, int], None]]:
-    """A ``progress(done, total)`` callback drawing a rich progress bar on standard error.
+    """A ``progress(done, total)`` callback drawing a rich progress bar on standard error,
+    with ``.note(text)`` for the state of a long step (the time integration's period).
 
     The bar shows only on a terminal (not in pipes, logs or tests).
     """
@@ -245,4 +261,4 @@ def progress_callback(description: str) -> Iterator[Callable[[int, int], None]]:
     )
     with Progress(*columns, console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(description, total=None)
-        yield lambda done, total: bar.update(task, completed=done, total=total)
+        yield _ProgressBar(bar, task, description)
