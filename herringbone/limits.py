@@ -147,12 +147,16 @@ def _address_space_left() -> int | float:
         return math.inf
 
 
-def check_memory(nbytes: float, field: str, what: str = "the run") -> None:
-    """Refuse ``what`` if its estimated memory ``nbytes`` exceeds half the available memory."""
-    budget = available_memory() / 2
+def check_memory(nbytes: float, field: str, what: str = "the run",
+                 advice: str = "use fewer points") -> None:
+    """Refuse ``what`` if its estimated memory ``nbytes`` exceeds :func:`memory_budget` (half
+    the available memory, at most what ``ulimit -v`` leaves), in one line ending in
+    ``advice``."""
+    budget = memory_budget()
     if nbytes > budget:
         raise ConfigError(
             field,
-            f"{what} needs about {nbytes / 2**30:.1f} GiB, more than half the available "
-            f"memory ({budget / 2**30:.1f} GiB); use fewer points",
+            f"{what} needs about {nbytes / 2**30:.1f} GiB, more than the memory left to it "
+            f"({budget / 2**30:.1f} GiB: half the available memory, at most what ulimit -v "
+            f"leaves); {advice}",
         )

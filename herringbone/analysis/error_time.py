@@ -51,8 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from herringbone.analysis.error_periodic import PeriodicProblem, PeriodicState, analysis
-from herringbone.errors import ConfigError
-from herringbone.limits import memory_budget
+from herringbone.limits import check_memory
 
 REFINE = 2  # at least this many time steps per harmonic-balance sample
 OMEGA_DT = 4.0  # largest omega dt (the stiffest elastic mode)
@@ -141,16 +140,12 @@ class NewmarkSolver:
 
     def _check_memory(self, problem: PeriodicProblem, mesh_frequency: float) -> None:
         """Refuse, in one line, an integration that would not fit in memory."""
-        need, budget = self.memory_bytes(), memory_budget()
-        if need > budget:
-            raise ConfigError(
-                "mesh_frequency",
-                f"the time integration of the separated point at {mesh_frequency:g} Hz "
-                f"({self.n_time:,} steps over the common period of {problem.period} mesh "
-                f"cycles) needs about {need / 2**30:.1f} GiB, more than the memory left to it "
-                f"({budget / 2**30:.1f} GiB: half the available memory, at most what ulimit -v "
-                "leaves); raise the mesh frequency, keep fewer "
-                "members with turning errors, or use --mesh-model ltv (superposition)")
+        check_memory(
+            self.memory_bytes(), "mesh_frequency",
+            f"the time integration of the separated point at {mesh_frequency:g} Hz "
+            f"({self.n_time:,} steps over the common period of {problem.period} mesh cycles)",
+            advice="raise the mesh frequency, keep fewer members with turning errors, or use "
+                   "--mesh-model ltv (superposition)")
 
     def start(self, drive: np.ndarray):
         """Modal state ``(eta, eta')`` at ``t = 0`` of a periodic drive ``N_n`` (harmonic, mesh)."""

@@ -37,17 +37,17 @@ def test_an_infeasible_period_samples_nothing(runout):
 def test_an_integration_that_does_not_fit_is_refused_in_one_line(runout, monkeypatch):
     """With a memory budget below the estimate (patched) the solver refuses before sampling,
     naming the mesh frequency; with one above it, it samples."""
-    import herringbone.analysis.error_time as error_time
+    import herringbone.limits as limits
     from herringbone.errors import ConfigError
 
     problem, rec = runout
     need = NewmarkSolver(problem, rec, 1000.0).memory_bytes()
     assert need > 8 * 8 * 16 * 18_000  # the eight (time, mesh) arrays of ~18,000 steps
-    monkeypatch.setattr(error_time, "memory_budget", lambda: 0.9 * need)
+    monkeypatch.setattr(limits, "memory_budget", lambda: 0.9 * need)
     with pytest.raises(ConfigError, match=r"mesh_frequency: .*1000 Hz.* GiB") as info:
         NewmarkSolver(problem, rec, 1000.0)
     assert "\n" not in str(info.value)
-    monkeypatch.setattr(error_time, "memory_budget", lambda: 1.1 * need)
+    monkeypatch.setattr(limits, "memory_budget", lambda: 1.1 * need)
     assert NewmarkSolver(problem, rec, 1000.0).k is not None
 
 
