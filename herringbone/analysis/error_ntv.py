@@ -73,6 +73,7 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
     """Periodic states (one per mesh frequency) and the sensor harmonics (freq, n, 2)."""
     n = np.arange(1, problem.size + 1)
     states, sensors, guess, methods, periodicities = [], [], None, [], []
+    note = getattr(progress, "note", None)  # the CLI's bar: a long integration's periods
     with threadpool_limits(limits=1, user_api="blas"):  # many small products: one thread
         for i, freq in enumerate(f):
             w = 2 * np.pi * freq * n / problem.period
@@ -90,7 +91,7 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             else:  # a continued start that fails is retried from a superposition in contact
                 state = solver.solve(guess, retry=not opens)
             state, how, periodicity = _fallback(problem, solver, state, receptance, freq,
-                                                _period_note(progress, i, len(f)))
+                                                _period_note(note, i, len(f)))
             guess = state.deflection if state.converged else None
             states.append(state)
             methods.append(how)
@@ -98,8 +99,8 @@ def solve_sweep(problem: PeriodicProblem, receptance, springs, f,
             sensors.append(np.einsum("hrm,hm->hr", t, state.drive[1:]))
             if progress is not None:
                 progress(i + 1, len(f))
-                if hasattr(progress, "note"):
-                    progress.note(None)  # the point's integration is done
+            if note is not None:
+                note(None)  # the point's integration is done
     return states, np.array(sensors), methods, np.array(periodicities)
 
 
@@ -115,10 +116,9 @@ def _unsolved(solver: PeriodicSolver, x: np.ndarray) -> PeriodicState:
                          0, False, math.nan)
 
 
-def _period_note(progress, i: int, n: int):
-    """``note(periods, bound)`` for the time integration of point ``i``: the progress
-    object's ``note`` (the CLI's bar) where it has one, else None."""
-    note = getattr(progress, "note", None)
+def _period_note(note, i: int, n: int):
+    """``period(periods, bound)`` for the time integration of point ``i``, writing through
+    ``note(text)`` (None without one)."""
     if note is None:
         return None
 
