@@ -10,14 +10,19 @@ from herringbone.analysis.response import forced_response
 from herringbone.errors import ArrangementNote
 
 
-def test_response_table_without_torque_has_no_nan(tmp_path):
-    """The table printed 'nan' for every K_D, after an 'All-NaN slice' RuntimeWarning."""
-    path = tmp_path / "free.toml"
-    path.write_text('extends = "example:sondkar2012"\nname = "free"\n'
-                    '[operating]\ninput_torque = "0 N*m"\n')
+def _model_at(tmp_path, name: str, torque: str):
+    """The example as a user's file ``name`` with ``operating.input_torque = torque``."""
+    path = tmp_path / f"{name}.toml"
+    path.write_text(f'extends = "example:sondkar2012"\nname = "{name}"\n'
+                    f'[operating]\ninput_torque = "{torque}"\n')
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ArrangementNote)
-        model = hb.build_model(hb.load_gear_set(path))
+        return hb.build_model(hb.load_gear_set(path))
+
+
+def test_response_table_without_torque_has_no_nan(tmp_path):
+    """The table printed 'nan' for every K_D, after an 'All-NaN slice' RuntimeWarning."""
+    model = _model_at(tmp_path, "free", "0 N*m")
     result = forced_response(model, [500.0, 1300.0, 2000.0])
     assert not result.dataset["dynamic_factor"].notnull().any()  # the premise
     with warnings.catch_warnings():
@@ -33,12 +38,7 @@ def test_element_load_table_says_how_a_negative_torque_is_read(tmp_path):
     """At -T the static loads are those of +T (drive flanks): the table says so."""
     from herringbone.results.element_force import element_force_table
 
-    path = tmp_path / "reverse.toml"
-    path.write_text('extends = "example:sondkar2012"\nname = "reverse"\n'
-                    '[operating]\ninput_torque = "-500 N*m"\n')
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ArrangementNote)
-        model = hb.build_model(hb.load_gear_set(path))
+    model = _model_at(tmp_path, "reverse", "-500 N*m")
     result = forced_response(model, [500.0, 1300.0])
     table = element_force_table(result.dataset)
     assert "negative torque" in table
