@@ -73,10 +73,6 @@ def add_element_forces(ds, layout: ElementLayout, dynamic: np.ndarray, static=No
     return ds
 
 
-def has_element_forces(ds) -> bool:
-    return "element_force" in ds.data_vars
-
-
 def _largest(ds) -> np.ndarray:
     """Largest |static| or dynamic value per element and component, shape (element, component)."""
     with np.errstate(all="ignore"):
