@@ -89,6 +89,26 @@ class ModalBlocks:
             + self.gamma * p[:, None]
 
 
+def active_set_step(g: np.ndarray, kbar: np.ndarray, a: np.ndarray, k: np.ndarray,
+                    e: np.ndarray, h: np.ndarray, max_tries: int, eye: np.ndarray):
+    """The mesh deflection of one step, ``u = a + G n(u)``, ``n = kbar u - k h (u - e)``, by
+    the active-set iteration: contact flags ``h`` from the guess, solve, repeat until the
+    flags repeat.
+
+    Returns ``u`` (mesh,), the flags (those ``u`` was solved with where they settled, else
+    the last try's new ones) and whether they settled within ``max_tries`` (``eye``: the
+    mesh identity, passed to keep it out of the step).
+    """
+    for _ in range(max_tries):
+        kh = k * h
+        u = np.linalg.solve(eye - g * (kbar - kh), a + g @ (kh * e))
+        h_new = u > e
+        if (h_new == h).all():
+            return u, h, True
+        h = h_new
+    return u, h, False
+
+
 def contact_inverses(g: np.ndarray, kbar: np.ndarray, k: np.ndarray, e: np.ndarray):
     """The all-in-contact step at samples ``k``, ``e`` (time, mesh): ``D M`` (time, mesh, mesh)
     and ``D M G (k e) + k e`` (``D = diag(kbar - k)``, ``M = (I - G D)^-1``)."""
@@ -173,16 +193,9 @@ def integrate_period(rec: ModalBlocks, xi: np.ndarray, h: np.ndarray, n_time: in
                 t = blo + i
                 kt, et = k[t], e[t]
                 hist, past = history[i]
-                a = base[i] + hist @ past
-                for _ in range(max_tries):  # the active-set iteration of the reference loop
-                    kh = kt * h
-                    u = np.linalg.solve(eye - g * (kbar - kh), a + g @ (kh * et))
-                    h_new = u > et
-                    if (h_new == h).all():
-                        break
-                    h = h_new
-                else:  # the flags still changed at the last try
-                    unsettled += 1
+                u, h, settled = active_set_step(g, kbar, base[i] + hist @ past, kt, et, h,
+                                                max_tries, eye)
+                unsettled += not settled
                 slots[i][:] = (kbar - kt * h) * u + kt * h * et
                 u_chunk[t] = u
                 i += 1

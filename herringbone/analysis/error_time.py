@@ -253,6 +253,8 @@ class NewmarkSolver:
 
     def _stepwise(self, eta, vel, acc, h, us, ns, fs):
         """One period of the reference loop per call (one Python step at a time)."""
+        from herringbone.analysis.error_blocks import active_set_step
+
         p = self.p
         n_mesh = p.kbar.size
         eye = np.eye(n_mesh)
@@ -278,15 +280,8 @@ class NewmarkSolver:
                     a = p.torque_deflection + vl @ eta_pred
                 else:
                     a = p.torque_deflection + predict @ z  # u of the Newmark history alone
-                for _ in range(MAX_ACTIVE_SET):
-                    kh = kt * h
-                    u = np.linalg.solve(eye - g * (kbar - kh), a + g @ (kh * et))
-                    h_new = u - et > 0
-                    if (h_new == h).all():
-                        break
-                    h = h_new
-                else:  # the flags still changed at the last try
-                    unsettled += 1
+                u, h, settled = active_set_step(g, kbar, a, kt, et, h, MAX_ACTIVE_SET, eye)
+                unsettled += not settled
                 f = np.where(h, kt * (u - et), 0.0)
                 n = kbar * u - f
                 if diagonal:
