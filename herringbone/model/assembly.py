@@ -285,6 +285,15 @@ class Model:
 _NOTES_SAID: set[str] = set()
 
 
+def say_arrangement_notes(gear_set: GearSet, stacklevel: int = 2) -> None:
+    """The arrangement notes of ``gear_set`` (the rigid-body note ...) as
+    :class:`ArrangementNote` warnings, each once per process (``build_model`` says them)."""
+    for note in arrangement_notes(gear_set):
+        if note not in _NOTES_SAID:
+            _NOTES_SAID.add(note)
+            warnings.warn(note, ArrangementNote, stacklevel=stacklevel)
+
+
 def _scatter(size: int, elements, which: str) -> np.ndarray:
     out = np.zeros((size, size))
     for e in elements:
@@ -364,10 +373,7 @@ def build_model(gear_set: GearSet, geometry: Geometry | None = None) -> Model:
     (126, 16)
     """
     geometry = geometry if geometry is not None else compute_geometry(gear_set)
-    for note in arrangement_notes(gear_set):
-        if note not in _NOTES_SAID:  # once per process
-            _NOTES_SAID.add(note)
-            warnings.warn(note, ArrangementNote, stacklevel=2)
+    say_arrangement_notes(gear_set, stacklevel=3)
     double = gear_set.kind == "double-helical"
     nodes = ("L", "M", "R") if double else ("",)
     half = (gear_set.teeth.face_width + gear_set.teeth.gap) / 2 if double else 0.0

@@ -312,12 +312,13 @@ def say_base_notes(base: dict) -> None:
     """The base gear set's arrangement notes (e.g. the rigid-body note), once, here in the
     driver: the cases keep theirs quiet (one per worker process said the same line)."""
     from herringbone.config.io import load_gear_set
-    from herringbone.model.assembly import build_model
+    from herringbone.model.assembly import say_arrangement_notes
 
     try:
-        build_model(load_gear_set(base))
+        gear_set = load_gear_set(base)
     except Exception:  # noqa: BLE001 (a base the cases complete is no error of its own)
-        pass
+        return
+    say_arrangement_notes(gear_set)  # the notes alone: no model is built for them
 
 
 def _run(store: StudyStore, study: Study, cases: list[Case], base: dict, executor: str,
