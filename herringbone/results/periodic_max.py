@@ -392,15 +392,22 @@ def _extremes(a, harmonics, n, tables):
     curvature = _curvature_slack(pairs, harmonics, n)
     index, value, offset = _locate(pairs.astype(np.float32), n, tables[0],
                                    curvature.astype(np.float32))
-    best = _polish(pairs, harmonics, n, tables, index[0], offset)
-    slack = curvature + _round_off(n) * value[0]
-    need = np.flatnonzero(value[1] + slack >= best)
+    # The competing lobe can win only if its largest sample comes within ``slack`` of the
+    # best maximum, which is at least the top sample (to the float32 round-off): those
+    # series get it refined in the same pass as every top lobe (one call, not two).
+    round_off = _round_off(n)
+    slack = curvature + round_off * value[0]
+    need = np.flatnonzero(value[1] + slack >= (1 - 2 * round_off) * value[0])
+    sub, at = pairs[:, need], index[1, need]
+    y = np.abs([_sample_values(sub, (at + j) % n, tables) for j in (-1, 0, 1)])
+    peak = np.flatnonzero((y[1] >= y[0]) & (y[1] >= y[2]))  # not a flank of the top's
+    count = index.shape[1]
+    both = _polish(np.concatenate([pairs, sub[:, peak]], axis=1), harmonics, n, tables,
+                   np.concatenate([index[0], at[peak]]),
+                   np.concatenate([offset, _vertex(*y[:, peak])]))
+    best = both[:count]
+    best[need[peak]] = np.maximum(best[need[peak]], both[count:])
     if need.size:
-        sub, at = pairs[:, need], index[1, need]
-        y = np.abs([_sample_values(sub, (at + j) % n, tables) for j in (-1, 0, 1)])
-        peak = np.flatnonzero((y[1] >= y[0]) & (y[1] >= y[2]))  # not a flank of the top's
-        best[need[peak]] = np.maximum(best[need[peak]], _polish(
-            sub[:, peak], harmonics, n, tables, at[peak], _vertex(*y[:, peak])))
         more = need[value[2, need] + slack[need] >= best[need]]
         if more.size:  # a third lobe, and perhaps more (a pure harmonic l has 2 l)
             best[more] = _other_lobes(pairs[:, more], harmonics, n, tables, best[more],
