@@ -34,53 +34,71 @@ from math import factorial
 
 import numpy as np
 
+from herringbone.results.periodic_newton import refine_from_samples
+
 # Samples per period, per highest harmonic order. The largest sample lies within
-# (2 pi / 16)^2 / 8 ~ 2 % of the true maximum (Bernstein: |x''| <= l_max^2 max|x|).
-SAMPLES_PER_HARMONIC = 16
+# (2 pi / S)^2 / 8 of the true maximum, relative (Bernstein: |x''| <= l_max^2 max|x|).
+SAMPLES_PER_HARMONIC = 8
 DELTA = (2 * np.pi / SAMPLES_PER_HARMONIC) ** 2 / 8  # sampling error bound, relative
 # Single-precision samples, cut to sort keys (below), are within ~1e-6 + 2^(bits - 23) of
 # max|x|: the competing-lobe test adds this much (relative) to its bound.
 SAMPLE_ROUND_OFF = 1e-5
 CHUNK_VALUES = 1 << 17  # samples per chunk (512 KiB of float32 and as much int32: in L2)
-QUANTA = 64  # tabulated phases per sample spacing (rounding the vertex moves it <= h / 128)
-TAYLOR_ORDER = 8  # degree K of the local polynomial
-# Model range: (l_max |e|)^9 / 9! <= 3e-17 for l_max |e| <= 0.06 (the vertex is ~0.02 off).
-MODEL_RANGE = 0.06
-STEP_TOL = 1e-4  # l_max |Newton step| below which the stationary value is exact to ~1e-12
-NEWTON_STEPS = 80  # at most, in the fallback
-POLISH_SERIES = 4096  # series per refinement block (its temporaries, ~1 MiB, in cache)
+QUANTA = 128  # tabulated phases per sample spacing (rounding a point moves it <= h / 256)
+# The refinement (_polish_block). First stage: one Halley-like step from the vertex on the
+# cubic Taylor model (the vertex is up to ~0.2 / l_max off with 8 samples a period of l_max),
+# moved at most LOBE_RANGE / l_max (0.3 h: the maximum stays in the lobe of its sample,
+# |vertex - sample| <= h / 2). Second stage, from the table point nearest that (within
+# h / 256 = 0.0031 / l_max, and the first step's error, ~(l_max e)^3 <= 0.003 / l_max):
+# |e| <= MODEL_RANGE / l_max, where the degree-K polynomial is exact to
+# (l_max |e|)^(K+1) / (K+1)! sum_l |X_l| = 4e-19 of it (K = 6, 0.008).
+LOBE_RANGE = 0.3 * 2 * np.pi / SAMPLES_PER_HARMONIC
+MODEL_RANGE = 0.008
+TAYLOR_ORDER = 6  # degree K of p
+SLOPE_ORDER = 5  # p' exact in c_1 .. c_5 (see _horner for what that leaves)
+BEND_ORDER = 3  # p''/2 exact in c_2 .. c_4
+STEP_TOL = 2e-6  # l_max |next Newton step| accepted (the stationary value's error: below)
+POLISH_SERIES = 1 << 15  # series per refinement block (a whole block of _extremes)
 BLOCK_CHUNKS = 3  # locate chunks of series per block of the whole computation
 
 
 @lru_cache(maxsize=8)
 def _tables(harmonics: tuple, n: int):
-    """Sampling bases, fine phase tables and Taylor operators of one harmonic set.
+    """Sampling bases, the fine phase table and the Taylor operator of one harmonic set.
 
     Returns
     -------
     basis_t : ndarray of float32, shape (n, 2 harmonic)
         Columns interleaved ``(cos l t, -sin l t)``: ``basis_t @ pairs`` samples
-        ``Re sum_l X_l e^{ilt}``, ``pairs`` (2 harmonic, series) the rows ``Re X_l, Im X_l``.
+        ``Re sum_l X_l e^{ilt}``, ``pairs`` (2 harmonic, series) the rows ``Re X_l, Im X_l``
+        (the transpose of a complex (series, harmonic) array viewed as float).
     basis : ndarray, shape (2 harmonic, n)
         The same in double precision, transposed.
-    cos_fine, sin_fine : ndarray, shape (harmonic, n QUANTA)
-        ``cos l t``, ``sin l t`` on the fine grid ``t = 2 pi m / (n QUANTA)``.
-    even, odd : ndarray, shape (TAYLOR_ORDER // 2 + 1, harmonic), (TAYLOR_ORDER // 2 ..)
-        ``c_k = Re sum_l Z_l (i l)^k / k!``: ``c_even = even @ Re Z``, ``c_odd = odd @ Im Z``
-        (``Re[(a + i b) i^k] = a, -b, -a, b`` for ``k = 0, 1, 2, 3 (mod 4)``).
+    phase : ndarray of complex, shape ((n + 2) QUANTA, harmonic)
+        ``exp(i l t)`` on the fine grid ``t = 2 pi m / (n QUANTA)``, ``m = -QUANTA .. (n + 1)
+        QUANTA - 1`` (row ``m + QUANTA``: a point up to a spacing outside the period needs
+        no ``mod``).
+    taylor : ndarray, shape (TAYLOR_ORDER + 1, 2 harmonic)
+        ``c_k = Re sum_l Z_l (i l)^k / k!`` as ``taylor @ Z.view(float).T`` for complex ``Z``
+        (series, harmonic): ``Re[(a + i b) i^k] = a, -b, -a, b`` for ``k = 0, 1, 2, 3 (mod 4)``.
+    phase32, slope32 : ndarray of complex64, float32
+        ``phase`` and rows 1 .. 3 of ``taylor`` in single precision (the first step's guess).
     """
     order = np.asarray(harmonics, dtype=float)
     tau = 2 * np.pi * np.arange(n) / n
     arg = np.outer(order, tau)
     basis = np.stack([np.cos(arg), -np.sin(arg)], axis=1).reshape(-1, n)
     basis_t = np.ascontiguousarray(basis.T, dtype=np.float32)  # (n, 2 harmonic)
-    fine = np.outer(order, 2 * np.pi * np.arange(n * QUANTA) / (n * QUANTA))
-    cos_fine, sin_fine = np.cos(fine), np.sin(fine)
+    fine = np.arange(-QUANTA, (n + 1) * QUANTA) % (n * QUANTA)
+    phase = np.exp(1j * np.outer(2 * np.pi * fine / (n * QUANTA), order))
     k = np.arange(TAYLOR_ORDER + 1)
     scale = order[None, :] ** k[:, None] / np.array([factorial(int(j)) for j in k])[:, None]
-    even = scale[0::2] * np.where(k[0::2] % 4 == 0, 1.0, -1.0)[:, None]
-    odd = scale[1::2] * np.where(k[1::2] % 4 == 1, -1.0, 1.0)[:, None]
-    tables = (basis_t, basis, cos_fine, sin_fine, even, odd)
+    taylor = np.zeros((k.size, order.size, 2))
+    taylor[:, :, 0] = scale * np.array([1.0, 0.0, -1.0, 0.0])[k % 4, None]
+    taylor[:, :, 1] = scale * np.array([0.0, -1.0, 0.0, 1.0])[k % 4, None]
+    taylor = taylor.reshape(k.size, -1)
+    tables = (basis_t, basis, phase, taylor, phase.astype(np.complex64),
+              taylor[1:4].astype(np.float32))
     for table in tables:
         table.flags.writeable = False
     return tables
@@ -102,22 +120,17 @@ def _key_bits(n: int) -> int:
     return max(1, (n - 1).bit_length())
 
 
-def _curvature_slack(pairs, harmonics, n):
+def _curvature_slack(x32, harmonics, n):
     """How far a lobe's top can exceed its nearest sample, (series,): ``h^2 / 8 max|x''|``.
 
-    The nearest sample is within ``h / 2`` of the top, where ``x' = 0``, and
-    ``|x''| <= sum_l l^2 |X_l|`` (a static part, l = 0, adds nothing). Much tighter than
-    ``DELTA max|x|`` where a static load or a low harmonic dominates.
+    ``x32`` (series, harmonic) complex64. The nearest sample is within ``h / 2`` of the top,
+    where ``x' = 0``, and ``|x''| <= sum_l l^2 |X_l|`` (a static part, l = 0, adds nothing).
+    Much tighter than ``DELTA max|x|`` where a static load or a low harmonic dominates. In
+    single precision (~1e-6 relative, covered by the factor 1 + 1e-6).
     """
     h = 2 * np.pi / n
-    return (h * h / 8) * (np.asarray(harmonics, dtype=float) ** 2 @ _sizes(pairs))
-
-
-def _sizes(pairs):
-    """``|X_l|`` (harmonic, series) of the (Re, Im) rows (``np.hypot`` is three times slower)."""
-    size = pairs[0::2] * pairs[0::2]
-    size += pairs[1::2] * pairs[1::2]
-    return np.sqrt(size, out=size)
+    weight = (1 + 1e-6) * (h * h / 8) * np.asarray(harmonics, dtype=float) ** 2
+    return np.abs(x32) @ weight.astype(np.float32)
 
 
 def _round_off(n: int) -> float:
@@ -136,6 +149,32 @@ def _lobe_rows(n: int) -> np.ndarray:
     rows = rows.astype(np.int32)
     rows.flags.writeable = False
     return rows
+
+
+@lru_cache(maxsize=8)
+def _sample_rows(n: int, width: int) -> np.ndarray:
+    """(n, width) int32: the sample index of every entry of a locate chunk, written out (a
+    broadcast (n, 1) operand is buffered, twice as slow)."""
+    rows = np.repeat(np.arange(n, dtype=np.int32), width).reshape(n, width)
+    rows.flags.writeable = False
+    return rows
+
+
+@lru_cache(maxsize=16)
+def _chunk_tables(n: int, width: int):
+    """Flat-index tables of a time-major (n, width) locate chunk, kept between calls.
+
+    Returns ``column`` (width,) ``arange``; ``before``, ``after`` (n,) the flat offsets of
+    the samples before and after sample ``i`` (cyclic); ``lobe`` (n, 2 gap + 1) those of the
+    lobe around ``i`` (:func:`_lobe_rows`). Add ``column`` to get an entry's flat index.
+    """
+    sample = np.arange(n)
+    tables = (np.arange(width, dtype=np.intp), ((sample - 1) % n * width).astype(np.intp),
+              ((sample + 1) % n * width).astype(np.intp),
+              (_lobe_rows(n) * width).astype(np.intp))
+    for table in tables:
+        table.flags.writeable = False
+    return tables
 
 
 def _hide_lobe(keys, centre, columns, n):
@@ -179,11 +218,8 @@ def _locate(pairs32t, n, basis_t, slack):
     close = np.float32(1 - 2 * _round_off(n))
     # Chunks keep the (time, series) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
-    size = n * min(chunk, count)
-    buffer = np.empty(size, np.float32)
-    # The sample index of every entry, written out (a broadcast (n, 1) operand is buffered,
-    # twice as slow).
-    rows = np.repeat(np.arange(n, dtype=np.int32), min(chunk, count)).reshape(n, -1)
+    buffer = np.empty(n * min(chunk, count), np.float32)
+    rows = _sample_rows(n, min(chunk, count))
     for lo in range(0, count, chunk):
         width = min(chunk, count - lo)
         part = slice(lo, lo + width)
@@ -195,12 +231,15 @@ def _locate(pairs32t, n, basis_t, slack):
         k1 = key.max(axis=0)
         i1 = k1 & index_bits
         # Gathers by flat index (np.take on 1-D is several times cheaper than 2-D indexing).
-        flat, column = wave.reshape(-1), np.arange(width, dtype=np.int32)
-        left[part] = flat.take(((i1 - 1) % n) * width + column)
-        right[part] = flat.take(((i1 + 1) % n) * width + column)
+        column, before, after, lobe = _chunk_tables(n, width)
+        flat = wave.reshape(-1)
+        left[part] = flat.take(before.take(i1) + column)
+        right[part] = flat.take(after.take(i1) + column)
         # The first lobe hidden (key 0) for the competing lobe, in place: the samples are
-        # not read again.
-        _hide_lobe(key, i1, column, n)
+        # not read again. One scattered write of 2 gap + 1 entries a column.
+        at = lobe.take(i1, axis=0)
+        at += column[:, None]
+        key.reshape(-1)[at] = 0
         k2 = key.max(axis=0)
         keys[0, part], keys[1, part] = k1, k2
         near = np.flatnonzero((k2 & key_mask).view(np.float32) + slack[part]
@@ -215,90 +254,124 @@ def _locate(pairs32t, n, basis_t, slack):
     return (keys & index_bits).astype(np.intp), value, offset
 
 
-def _polish(pairs, harmonics, n, tables, sample, offset):
+def _polish(x, harmonics, n, tables, sample, offset, x32=None):
     """Exact ``max |x|`` of the lobe around ``sample`` (series,) of each series.
 
-    ``pairs`` (2 harmonic, series): rows ``Re X_l, Im X_l``. ``offset`` is the vertex in
-    sample spacings. Returns (series,) values; the series the local polynomial leaves in
-    doubt get :func:`refine_from_samples`. Blocks of :data:`POLISH_SERIES` series: the
-    (Taylor order, series) temporaries stay in cache and their memory is reused.
+    ``x`` (series, harmonic) complex, C-contiguous, and ``x32`` the same in complex64 (made
+    here if not given). ``offset`` is the vertex in sample spacings. Returns (series,)
+    values; the series the local polynomial leaves in doubt get :func:`refine_from_samples`.
+    Blocks of :data:`POLISH_SERIES` series.
     """
+    if x32 is None:
+        x32 = x.astype(np.complex64)
     count = sample.size
     if count <= POLISH_SERIES:
-        return _polish_block(pairs, harmonics, n, tables, sample, offset)
+        return _polish_block(x, x32, harmonics, n, tables, sample, offset)
     best = np.empty(count)
     for lo in range(0, count, POLISH_SERIES):
         part = slice(lo, lo + POLISH_SERIES)
-        best[part] = _polish_block(pairs[:, part], harmonics, n, tables, sample[part],
+        best[part] = _polish_block(x[part], x32[part], harmonics, n, tables, sample[part],
                                    offset[part])
     return best
 
 
-def _polish_block(pairs, harmonics, n, tables, sample, offset):
-    """:func:`_polish` of one block of series."""
-    _, _, cos_fine, sin_fine, even, odd = tables
-    top = max(int(np.max(harmonics)), 1)
-    quanta = np.rint(offset * QUANTA).astype(np.intp)  # in [-QUANTA/2, QUANTA/2]
-    at = (sample * QUANTA + quanta) % (n * QUANTA)
-    cos_l, sin_l = cos_fine.take(at, axis=1), sin_fine.take(at, axis=1)  # (harmonic, series)
-    re, im = pairs[0::2], pairs[1::2]
-    # Z_l = X_l exp(i l t_q), and p(e) = sum_k c_k e^k around t_q: (K + 1, series)
-    z_re, z_im = re * cos_l, re * sin_l
-    z_re -= im * sin_l
-    z_im += im * cos_l
-    c = np.empty((TAYLOR_ORDER + 1, z_re.shape[1]))
-    np.matmul(even, z_re, out=c[0::2])
-    np.matmul(odd, z_im, out=c[1::2])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # p'(e) = c_1 + 2 c_2 e + 3 c_3 e^2 + ... = 0: the Newton step from e = 0, then one
-        # fixed-point pass on the quadratic (Halley-like, error O(e^3) instead of O(e^2)).
-        e = -0.5 * c[1] / c[2]
-        e *= 3.0 * c[3]
-        e += 2.0 * c[2]
-        np.divide(-c[1], e, out=e)
-    e[~np.isfinite(e)] = 0.0
-    # p, p' and p''/2 at e by one Horner pass over the coefficients.
-    p, d1, d2 = c[-1].copy(), np.zeros_like(e), np.zeros_like(e)
-    for k in range(TAYLOR_ORDER - 1, -1, -1):
-        d2 *= e
-        d2 += d1
-        d1 *= e
-        d1 += p
+def _halley(c1, c2, c3):
+    """Root of ``p'(e) = c1 + 2 c2 e + 3 c3 e^2`` near 0: the Newton step ``-c1 / (2 c2)``,
+    then one fixed-point pass on the quadratic (error O(e^3) instead of O(e^2)). Not finite
+    where ``c2`` or the denominator vanishes (the caller's tests catch it)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        e = -0.5 * c1 / c2
+        e *= 3.0 * c3
+        e += 2.0 * c2
+        return np.divide(-c1, e, out=e)
+
+
+def _horner(c, e):
+    """``p``, ``p'`` and ``p''/2`` of ``p(e) = sum_k c_k e^k`` (c: (K + 1, series)) at ``e``.
+
+    One synthetic-division pass; ``p'`` accumulates over the last :data:`SLOPE_ORDER` steps
+    only and ``p''/2`` over the last :data:`BEND_ORDER`, which gives ``p' = sum_k min(k, S)
+    c_k e^(k-1)`` and ``p''/2`` alike: with ``|c_k| <= l_max^k / k! sum_l |X_l|`` the terms
+    dropped are below ``(l_max |e|)^S / (S + 1)! l_max sum_l |X_l|`` (p') and ``(l_max
+    |e|)^B / (2 B!) l_max^2 sum_l |X_l|`` (p''/2). They enter only the correction ``-p'^2 /
+    (2 p'') = p' s / 2`` (``s = -p'/p''``, ``l_max |s| <= STEP_TOL``), as ``|s| |dp'|`` and
+    ``s^2 |d(p''/2)|``: at most 2e-6 * 0.008^5 / 6! and 4e-12 * 0.008^3 / 12, both below
+    2e-19 of ``sum_l |X_l|`` (p itself is exact to 4e-19, see MODEL_RANGE).
+    """
+    p = c[-1].copy()
+    d1, d2 = np.zeros_like(p), np.zeros_like(p)
+    for k in range(c.shape[0] - 2, -1, -1):
+        if k < BEND_ORDER:
+            d2 *= e
+            d2 += d1
+        if k < SLOPE_ORDER:
+            d1 *= e
+            d1 += p
         p *= e
         p += c[k]
+    return p, d1, d2
+
+
+def _polish_block(x, x32, harmonics, n, tables, sample, offset):
+    """:func:`_polish` of one block of series.
+
+    Two rotations to tabulated phases (no ``cos``/``sin`` at run time), ``Z_l = X_l e^{i l
+    t_q}``, each giving the Taylor coefficients of the waveform there by one small product:
+    at the vertex, ``c_1 .. c_3`` and the Halley-like step (:func:`_halley`), in single
+    precision (a guess: the second stage's tests judge the result); at the table
+    point nearest its end, ``c_0 .. c_K``, the step again, and at its end ``p - p'^2 /
+    (2 p'')``, the stationary value, exact to ``|p'''| |s|^3 / 6 <= STEP_TOL^3 / 6 sum_l
+    |X_l|`` with ``s = -p'/p''`` the next step (``|p'''| <= l_max^3 sum_l |X_l|``).
+    """
+    _, _, phase, taylor, phase32, slope32 = tables
+    top = max(int(np.max(harmonics)), 1)
+    cells = n * QUANTA
+    at = np.rint((sample + offset) * QUANTA).astype(np.intp)  # the vertex on the fine grid
+    at += QUANTA  # the table's rows start a spacing early
+    z32 = x32 * phase32.take(at, axis=0)
+    e = _halley(*(slope32 @ z32.view(np.float32).T))
+    reach = np.floor(LOBE_RANGE / top * cells / (2 * np.pi))
+    e *= np.float32(cells / (2 * np.pi))
+    np.fmax(np.fmin(e, reach, out=e), -reach, out=e)  # NaN (a flat point) moves by reach
+    at += np.rint(e, out=e).astype(np.intp)
+    z = x * phase.take(at, axis=0)
+    c = taylor @ z.view(float).T  # (K + 1, series)
+    e = _halley(c[1], c[2], c[3])
+    p, d1, d2 = _horner(c, e)
+    # The next Newton step s = -p'/p'' = -d1 / (2 d2), and p - p'^2 / (2 p'') = p + d1 s / 2.
+    # Non-finite steps (a constant waveform, c_1 = c_2 = 0, among them) fail the tests.
     with np.errstate(divide="ignore", invalid="ignore"):
-        step = -0.5 * d1 / d2  # next Newton step
-    flat = (d1 == 0) & (d2 == 0)  # constant waveform (harmonic 0 alone, or zero)
-    # |e| <= MODEL_RANGE / l_max is well inside the sample's bracket (+- h / 2 from t_q).
-    done = flat | (
-        (np.abs(step) < STEP_TOL / top) & (np.abs(e) <= MODEL_RANGE / top) & (p * d2 < 0)
-    )
-    best = np.abs(np.where(flat, p, p + 0.5 * d1 * step))  # p - p'^2 / (2 p'')
+        step = np.divide(d1, d2, out=d2 * -2.0)
+    done = np.abs(step) < STEP_TOL / top
+    done &= np.abs(e) <= MODEL_RANGE / top
+    done &= p * d2 < 0  # a maximum of |x|
+    step *= d1
+    step *= 0.5
+    best = np.abs(np.add(p, step, out=p))
     rest = np.flatnonzero(~done)
     if rest.size:
-        best[rest] = refine_from_samples(pairs[:, rest], harmonics, n, sample[rest],
+        best[rest] = refine_from_samples(x[rest].view(float).T, harmonics, n, sample[rest],
                                          offset[rest])
     return best
 
 
-def _sample_values(pairs, sample, tables):
-    """``Re sum_l X_l exp(i l t)`` at sample ``sample`` (series,) of the grid, double precision."""
-    at = sample * QUANTA
-    return (pairs[0::2] * tables[2].take(at, axis=1)
-            - pairs[1::2] * tables[3].take(at, axis=1)).sum(axis=0)
+def _sample_values(x, sample, tables):
+    """``Re sum_l X_l exp(i l t)`` at sample ``sample`` (series,) of the grid, double precision;
+    ``x`` (series, harmonic) complex."""
+    return (x * tables[2].take((sample + 1) * QUANTA, axis=0)).real.sum(axis=1)
 
 
-def _other_lobes(pairs, harmonics, n, tables, best, slack, refined):
+def _other_lobes(x, harmonics, n, tables, best, slack, refined):
     """``best`` (series,) raised to the maxima of the other lobes that can beat it.
 
-    Lobe after lobe, in double precision: the largest sample outside the windows of the lobes
-    looked at so far (``refined``, a list of (series,) sample indices) is refined where it
-    comes within ``slack`` (the sampling error bound, (series,)) of ``best`` and is a local
-    maximum of the samples (not the flank of a lobe already refined), until no sample outside
-    can win (a pure harmonic l has 2 l equal lobes; rounding, not the sampling, then decides
-    which is the top).
+    ``x`` (series, harmonic) complex. Lobe after lobe, in double precision: the largest sample
+    outside the windows of the lobes looked at so far (``refined``, a list of (series,)
+    sample indices) is refined where it comes within ``slack`` (the sampling error bound,
+    (series,)) of ``best`` and is a local maximum of the samples (not the flank of a lobe
+    already refined), until no sample outside can win (a pure harmonic l has 2 l equal
+    lobes; rounding, not the sampling, then decides which is the top).
     """
-    wave = np.abs(pairs.T @ tables[1])  # (series, time)
+    wave = np.abs(x.view(float) @ tables[1])  # (series, time)
     gap = SAMPLES_PER_HARMONIC // 4
     lag = np.arange(-gap, gap + 1)
     hidden = np.zeros(wave.shape, dtype=bool)
@@ -315,34 +388,31 @@ def _other_lobes(pairs, harmonics, n, tables, best, slack, refined):
         y = wave[live[:, None], (top[:, None] + np.arange(-1, 2)) % n]
         peak = np.flatnonzero((y[:, 1] >= y[:, 0]) & (y[:, 1] >= y[:, 2]))  # not a flank
         best[live[peak]] = np.maximum(best[live[peak]], _polish(
-            pairs[:, live[peak]], harmonics, n, tables, top[peak], _vertex(*y[peak].T)))
+            x[live[peak]], harmonics, n, tables, top[peak], _vertex(*y[peak].T)))
         refined = [top]
     return best
 
 
-def _static_shift(pairs, harmonics):
+def _static_shift(x, harmonics):
     """Take out a static part that keeps the waveform's sign; returns what to add back.
 
-    Where ``|X_0| >= C = sum_{l > 0} |X_l|`` the waveform never changes sign ``s``, and
-    ``max |x| = |X_0| - C + max |C + s d(t)|`` with ``d`` the fluctuating part: ``pairs``
-    (changed in place) then holds ``C`` and ``s X_l``, whose samples float32 resolves (a
-    static load far above the fluctuation would leave its lobes below float32's
-    resolution). Returns the (series,) shift ``|X_0| - C`` (0 elsewhere), or None without
-    a harmonic 0.
+    ``x`` (series, harmonic) complex. Where ``|X_0| >= C = sum_{l > 0} |X_l|`` the waveform
+    never changes sign ``s``, and ``max |x| = |X_0| - C + max |C + s d(t)|`` with ``d`` the
+    fluctuating part: ``x`` (changed in place) then holds ``C`` and ``s X_l``, whose samples
+    float32 resolves (a static load far above the fluctuation would leave its lobes below
+    float32's resolution). Returns the (series,) shift ``|X_0| - C`` (0 elsewhere), or None
+    without a harmonic 0.
     """
     zero = np.flatnonzero(np.asarray(harmonics) == 0)
     if zero.size != 1:
         return None
     j = int(zero[0])
-    mean = pairs[2 * j].copy()
+    mean = x[:, j].real.copy()
     live = np.asarray(harmonics) != 0
-    swing = _sizes(pairs)[live].sum(axis=0)
+    swing = np.abs(x[:, live]).sum(axis=1)
     fixed = np.abs(mean) >= swing
-    sign = np.where(mean < 0, -1.0, 1.0)
-    pairs[2 * j] = np.where(fixed, swing, mean)
-    pairs[2 * j + 1] = 0.0
-    flip = np.repeat(live, 2)
-    pairs[flip] *= np.where(fixed, sign, 1.0)
+    x[:, j] = np.where(fixed, swing, mean)
+    x[:, live] *= np.where(fixed & (mean < 0), -1.0, 1.0)[:, None]
     return np.where(fixed, np.abs(mean) - swing, 0.0)
 
 
@@ -362,135 +432,56 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
         method.
     """
     harmonics = np.asarray(harmonics)
-    a = np.moveaxis(np.asarray(amplitudes, dtype=complex), axis, 0)  # (harmonic, ...)
-    shape = a.shape[1:]
+    a = np.moveaxis(np.asarray(amplitudes, dtype=complex), axis, -1)  # (..., harmonic)
+    shape = a.shape[:-1]
     if a.size == 0 or harmonics.size == 0:
         return np.zeros(shape)
     n = SAMPLES_PER_HARMONIC * max(int(np.max(harmonics)), 1)
     tables = _tables(tuple(int(h) for h in harmonics), n)
     if not shape:
-        return _extremes(a[:, None], harmonics, n, tables).reshape(shape)
+        return _extremes(a.reshape(1, -1).copy(), harmonics, n, tables).reshape(shape)
     # Blocks along the first axis of about BLOCK_CHUNKS locate chunks of series: every
     # temporary stays small, in cache and reused (fresh megabyte arrays cost page faults).
     inner = int(np.prod(shape[1:], dtype=np.int64))
     rows = max(1, BLOCK_CHUNKS * max(1, CHUNK_VALUES // n) // max(inner, 1))
     best = np.empty(shape)
     for lo in range(0, shape[0], rows):
-        part = a[:, lo:lo + rows]
-        best[lo:lo + rows] = _extremes(part, harmonics, n, tables).reshape(part.shape[1:])
+        part = a[lo:lo + rows]
+        x = np.array(part, order="C").reshape(-1, harmonics.size)  # a copy: changed below
+        best[lo:lo + rows] = _extremes(x, harmonics, n, tables).reshape(part.shape[:-1])
     return best
 
 
-def _extremes(a, harmonics, n, tables):
-    """:func:`periodic_extremes` of ``a`` (harmonic, ...) complex, flattened: (series,)."""
-    split = np.empty((harmonics.size, 2) + a.shape[1:])
-    split[:, 0], split[:, 1] = a.real, a.imag
-    pairs = split.reshape(2 * harmonics.size, -1)  # (2 harmonic, series): Re X_l, Im X_l
-    shift = _static_shift(pairs, harmonics)
+def _extremes(x, harmonics, n, tables):
+    """:func:`periodic_extremes` of ``x`` (series, harmonic) complex (changed): (series,)."""
+    shift = _static_shift(x, harmonics)
+    x32 = x.astype(np.complex64)
     # A lobe outside the refined ones can win only if its largest sample comes within
     # ``slack`` of the best maximum so far (see _curvature_slack and _round_off).
-    curvature = _curvature_slack(pairs, harmonics, n)
-    index, value, offset = _locate(pairs.astype(np.float32), n, tables[0],
-                                   curvature.astype(np.float32))
+    curvature = _curvature_slack(x32, harmonics, n)
+    pairs32 = x32.view(np.float32).T.copy()  # (2 harmonic, series): a contiguous operand
+    index, value, offset = _locate(pairs32, n, tables[0], curvature)
     # The competing lobe can win only if its largest sample comes within ``slack`` of the
     # best maximum, which is at least the top sample (to the float32 round-off): those
     # series get it refined in the same pass as every top lobe (one call, not two).
     round_off = _round_off(n)
     slack = curvature + round_off * value[0]
     need = np.flatnonzero(value[1] + slack >= (1 - 2 * round_off) * value[0])
-    sub, at = pairs[:, need], index[1, need]
+    sub, at = x[need], index[1, need]
     y = np.abs([_sample_values(sub, (at + j) % n, tables) for j in (-1, 0, 1)])
     peak = np.flatnonzero((y[1] >= y[0]) & (y[1] >= y[2]))  # not a flank of the top's
     count = index.shape[1]
-    both = _polish(np.concatenate([pairs, sub[:, peak]], axis=1), harmonics, n, tables,
+    both = _polish(np.concatenate([x, sub[peak]]), harmonics, n, tables,
                    np.concatenate([index[0], at[peak]]),
-                   np.concatenate([offset, _vertex(*y[:, peak])]))
+                   np.concatenate([offset, _vertex(*y[:, peak])]),
+                   np.concatenate([x32, x32[need[peak]]]))
     best = both[:count]
     best[need[peak]] = np.maximum(best[need[peak]], both[count:])
     if need.size:
         more = need[value[2, need] + slack[need] >= best[need]]
         if more.size:  # a third lobe, and perhaps more (a pure harmonic l has 2 l)
-            best[more] = _other_lobes(pairs[:, more], harmonics, n, tables, best[more],
+            best[more] = _other_lobes(x[more], harmonics, n, tables, best[more],
                                       slack[more], [index[0, more], index[1, more]])
     if shift is not None:
         best += shift
     return best
-
-
-# -- the fallback: damped Newton steps on the waveform itself -------------------------------
-
-
-def _waves(re_x: np.ndarray, im_x: np.ndarray, harmonics: np.ndarray, tau: np.ndarray,
-           derivatives: bool = True):
-    """``x``, ``x'``, ``x''`` at one ``tau`` per series (``x`` alone without ``derivatives``).
-
-    ``re_x``, ``im_x`` (harmonic, series) contiguous; ``tau`` (series,); returns three
-    (series,) arrays, or one. ``cos(l tau)``, ``sin(l tau)`` by the angle-addition recurrence.
-    """
-    c1, s1 = np.cos(tau), np.sin(tau)
-    c, s = np.ones_like(tau), np.zeros_like(tau)
-    x, dx, ddx = np.zeros_like(tau), np.zeros_like(tau), np.zeros_like(tau)
-    order = 0
-    for j in np.argsort(harmonics):
-        while order < harmonics[j]:
-            c, s = c * c1 - s * s1, s * c1 + c * s1
-            order += 1
-        even = re_x[j] * c - im_x[j] * s
-        odd = re_x[j] * s + im_x[j] * c if derivatives else None
-        x += even
-        if derivatives:
-            dx -= order * odd
-            ddx -= order**2 * even
-    return (x, dx, ddx) if derivatives else x
-
-
-def _newton(re_x, im_x, harmonics, t0, h):
-    """Refine ``t0`` (series,) to the nearby maximum of ``|x|`` (within ``h``); returns ``|x|``.
-
-    Newton steps on ``x' = 0``, clipped to ``t0 +- h``, each series until it moves less than
-    ``1e-9 / l_max`` (a few steps; a degenerate top with ``x'' = 0``, e.g. ``9 cos t - cos 3t``
-    at 0, converges only linearly, by 2/3 a step, so up to :data:`NEWTON_STEPS`).
-    """
-    t = t0.copy()
-    lo, hi = t0 - h, t0 + h
-    top = max(int(np.max(harmonics)), 1)
-    live = np.arange(t.size)
-    for _ in range(NEWTON_STEPS):
-        _, dx, ddx = _waves(re_x[:, live], im_x[:, live], harmonics, t[live])
-        ddx[ddx == 0] = 1.0  # flat: no step (dx is zero there too, or the clip bounds it)
-        new = np.clip(t[live] - dx / ddx, lo[live], hi[live])
-        moved = np.abs(new - t[live])
-        t[live] = new
-        live = live[top * moved >= 1e-9]  # a series held at the bracket's end stops too
-        if live.size == 0:
-            break
-    return np.abs(_waves(re_x, im_x, harmonics, t, derivatives=False))
-
-
-def refine_from_samples(pairs, harmonics, n, sample, offset):
-    """``max |x|`` near sample ``sample`` of ``n`` a period (series,), in double precision.
-
-    ``pairs`` (2 harmonic, series): rows ``Re X_l, Im X_l``. One Newton step from the vertex
-    ``t0 + offset h``, then at ``t`` with next step ``s = -x'/x''`` the stationary value
-    ``x - x'^2 / (2 x'')`` where ``l_max |s| < STEP_TOL``; the other series get Newton steps
-    from the sample until converged (:func:`_newton`), clipped to one spacing. Never below
-    the (double precision) sample value.
-    """
-    re_x, im_x = np.ascontiguousarray(pairs[0::2]), np.ascontiguousarray(pairs[1::2])
-    h = 2 * np.pi / n
-    t0 = h * sample
-    t = t0 + h * offset
-    _, dx, ddx = _waves(re_x, im_x, harmonics, t)
-    ddx[ddx == 0] = 1.0
-    t -= dx / ddx
-    np.clip(t, t0 - h, t0 + h, out=t)
-    value, dx, ddx = _waves(re_x, im_x, harmonics, t)
-    top = max(int(np.max(harmonics)), 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        step = -dx / ddx
-        done = (top * np.abs(step) < STEP_TOL) & (np.abs(t + step - t0) <= h)
-    best = np.abs(np.where(done, value + 0.5 * dx * step, value))
-    rest = np.flatnonzero(~done)
-    if rest.size:
-        best[rest] = _newton(re_x[:, rest], im_x[:, rest], harmonics, t0[rest], h)
-    return np.maximum(best, np.abs(_waves(re_x, im_x, harmonics, t0, derivatives=False)))
