@@ -209,17 +209,23 @@ def _locate(pairs32t, n, basis_t, slack):
         Their ``|x|`` (the third 0 where not looked for).
     offset : ndarray of float32, shape (series,)
         The top's parabola vertex, in sample spacings.
+    second : ndarray of float32, shape (series,)
+        The second's vertex where it comes within ``slack`` of the top and is a local
+        maximum of the samples, NaN where it comes that close but is the flank of the top's
+        lobe, inf elsewhere.
     """
     count = pairs32t.shape[1]
     index_bits = (1 << _key_bits(n)) - 1
     key_mask = np.int32(0x7FFFFFFF & ~index_bits)  # sign bit and index bits cleared
     keys = np.zeros((3, count), np.int32)
+    second = np.full(count, np.inf, np.float32)
     left, right = np.empty(count, np.float32), np.empty(count, np.float32)
     close = np.float32(1 - 2 * _round_off(n))
     # Chunks keep the (time, series) samples in cache (large fresh arrays cost page faults).
     chunk = max(1, CHUNK_VALUES // n)
     buffer = np.empty(n * min(chunk, count), np.float32)
     rows = _sample_rows(n, min(chunk, count))
+    close_by = []
     for lo in range(0, count, chunk):
         width = min(chunk, count - lo)
         part = slice(lo, lo + width)
@@ -239,19 +245,35 @@ def _locate(pairs32t, n, basis_t, slack):
         # not read again. One scattered write of 2 gap + 1 entries a column.
         at = lobe.take(i1, axis=0)
         at += column[:, None]
+        edges = flat.take(at[:, ::at.shape[1] - 1])  # (width, 2): the hidden lobe's ends
         key.reshape(-1)[at] = 0
         k2 = key.max(axis=0)
         keys[0, part], keys[1, part] = k1, k2
         near = np.flatnonzero((k2 & key_mask).view(np.float32) + slack[part]
                               >= close * (k1 & key_mask).view(np.float32))
-        if near.size:  # a third lobe can win only where the second comes this close
+        if near.size:  # the second lobe can win, and a third only where the second can
+            i2 = k2.take(near) & index_bits
             third = key.take(near, axis=1)
-            _hide_lobe(third, k2.take(near) & index_bits, np.arange(near.size, dtype=np.int32), n)
+            _hide_lobe(third, i2, np.arange(near.size, dtype=np.int32), n)
             keys[2, lo + near] = third.max(axis=0)
+            # The second's neighbours; one in the hidden lobe is that lobe's end.
+            ends = edges.take(near, axis=0)
+            close_by.append((lo + near, flat.take(before.take(i2) + near), ends[:, 1],
+                             flat.take(after.take(i2) + near), ends[:, 0]))
+    if close_by:  # the second's vertex, or NaN where it is the flank of the top's lobe
+        near, y0, end_hi, y2, end_lo = (np.concatenate(y) for y in zip(*close_by, strict=True))
+        gap = (_lobe_rows(n).shape[1] - 1) // 2
+        i1, i2 = keys[0, near] & index_bits, keys[1, near] & index_bits
+        np.copyto(y0, end_hi, where=i2 == (i1 + gap + 1) % n)
+        np.copyto(y2, end_lo, where=i2 == (i1 - gap - 1) % n)
+        y0, y1, y2 = ((y.view(np.int32) & key_mask).view(np.float32)
+                      for y in (y0, keys[1, near].view(np.float32), y2))
+        top = y1 * np.float32(1 + 2 * _round_off(n))  # float32's error counts as a peak
+        second[near] = np.where((top >= y0) & (top >= y2), _vertex(y0, y1, y2), np.nan)
     value = (keys & ~index_bits).view(np.float32)
     offset = _vertex((left.view(np.int32) & ~index_bits).view(np.float32), value[0],
                      (right.view(np.int32) & ~index_bits).view(np.float32))
-    return (keys & index_bits).astype(np.intp), value, offset
+    return (keys & index_bits).astype(np.intp), value, offset, second
 
 
 def _polish(x, harmonics, n, tables, sample, offset, x32=None):
@@ -355,12 +377,6 @@ def _polish_block(x, x32, harmonics, n, tables, sample, offset):
     return best
 
 
-def _sample_values(x, sample, tables):
-    """``Re sum_l X_l exp(i l t)`` at sample ``sample`` (series,) of the grid, double precision;
-    ``x`` (series, harmonic) complex."""
-    return (x * tables[2].take((sample + 1) * QUANTA, axis=0)).real.sum(axis=1)
-
-
 def _other_lobes(x, harmonics, n, tables, best, slack, refined):
     """``best`` (series,) raised to the maxima of the other lobes that can beat it.
 
@@ -439,7 +455,7 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     n = SAMPLES_PER_HARMONIC * max(int(np.max(harmonics)), 1)
     tables = _tables(tuple(int(h) for h in harmonics), n)
     if not shape:
-        return _extremes(a.reshape(1, -1).copy(), harmonics, n, tables).reshape(shape)
+        return _extremes(a.reshape(1, -1).copy(), 1, harmonics, n, tables).reshape(shape)
     # Blocks along the first axis of about BLOCK_CHUNKS locate chunks of series: every
     # temporary stays small, in cache and reused (fresh megabyte arrays cost page faults).
     inner = int(np.prod(shape[1:], dtype=np.int64))
@@ -447,41 +463,52 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     best = np.empty(shape)
     for lo in range(0, shape[0], rows):
         part = a[lo:lo + rows]
-        x = np.array(part, order="C").reshape(-1, harmonics.size)  # a copy: changed below
-        best[lo:lo + rows] = _extremes(x, harmonics, n, tables).reshape(part.shape[:-1])
+        count = part.size // harmonics.size
+        # A copy (changed there), with room for the competing lobes (a tenth of the series
+        # on the sweeps; more take a concatenation).
+        space = np.empty((count + count // 4 + 1, harmonics.size), complex)
+        space[:count].reshape(part.shape)[...] = part
+        best[lo:lo + rows] = _extremes(space, count, harmonics, n,
+                                       tables).reshape(part.shape[:-1])
     return best
 
 
-def _extremes(x, harmonics, n, tables):
-    """:func:`periodic_extremes` of ``x`` (series, harmonic) complex (changed): (series,)."""
+def _extremes(space, count, harmonics, n, tables):
+    """:func:`periodic_extremes` of ``space[:count]`` (series, harmonic) complex (changed):
+    (series,). The rows after ``count`` are room for the competing lobes' copies."""
+    x = space[:count]
     shift = _static_shift(x, harmonics)
-    x32 = x.astype(np.complex64)
+    space32 = np.empty(space.shape, np.complex64)
+    x32 = space32[:count]
+    x32[...] = x
     # A lobe outside the refined ones can win only if its largest sample comes within
     # ``slack`` of the best maximum so far (see _curvature_slack and _round_off).
     curvature = _curvature_slack(x32, harmonics, n)
     pairs32 = x32.view(np.float32).T.copy()  # (2 harmonic, series): a contiguous operand
-    index, value, offset = _locate(pairs32, n, tables[0], curvature)
+    index, value, offset, second = _locate(pairs32, n, tables[0], curvature)
     # The competing lobe can win only if its largest sample comes within ``slack`` of the
     # best maximum, which is at least the top sample (to the float32 round-off): those
-    # series get it refined in the same pass as every top lobe (one call, not two).
-    round_off = _round_off(n)
-    slack = curvature + round_off * value[0]
-    need = np.flatnonzero(value[1] + slack >= (1 - 2 * round_off) * value[0])
-    sub, at = x[need], index[1, need]
-    y = np.abs([_sample_values(sub, (at + j) % n, tables) for j in (-1, 0, 1)])
-    peak = np.flatnonzero((y[1] >= y[0]) & (y[1] >= y[2]))  # not a flank of the top's
-    count = index.shape[1]
-    both = _polish(np.concatenate([x, sub[peak]]), harmonics, n, tables,
-                   np.concatenate([index[0], at[peak]]),
-                   np.concatenate([offset, _vertex(*y[:, peak])]),
-                   np.concatenate([x32, x32[need[peak]]]))
+    # series (``second`` finite where not a flank) get it refined in the same pass as every
+    # top lobe, their rows copied after the others.
+    peak = np.flatnonzero(np.isfinite(second))
+    end = count + peak.size
+    if end <= space.shape[0]:
+        space[count:end], space32[count:end] = x[peak], x32[peak]
+        rows, rows32 = space[:end], space32[:end]
+    else:
+        rows, rows32 = np.concatenate([x, x[peak]]), np.concatenate([x32, x32[peak]])
+    both = _polish(rows, harmonics, n, tables, np.concatenate([index[0], index[1, peak]]),
+                   np.concatenate([offset, second[peak]]), rows32)
     best = both[:count]
-    best[need[peak]] = np.maximum(best[need[peak]], both[count:])
+    best[peak] = np.maximum(best[peak], both[count:])
+    need = np.flatnonzero(second != np.inf)
     if need.size:
-        more = need[value[2, need] + slack[need] >= best[need]]
+        slack = curvature[need] + _round_off(n) * value[0, need]
+        more = need[value[2, need] + slack >= best[need]]
         if more.size:  # a third lobe, and perhaps more (a pure harmonic l has 2 l)
             best[more] = _other_lobes(x[more], harmonics, n, tables, best[more],
-                                      slack[more], [index[0, more], index[1, more]])
+                                      curvature[more] + _round_off(n) * value[0, more],
+                                      [index[0, more], index[1, more]])
     if shift is not None:
         best += shift
     return best
