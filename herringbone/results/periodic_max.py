@@ -38,19 +38,19 @@ from herringbone.results.periodic_newton import refine_from_samples
 
 # Samples per period, per highest harmonic order. The largest sample lies within
 # (2 pi / S)^2 / 8 of the true maximum, relative (Bernstein: |x''| <= l_max^2 max|x|).
-SAMPLES_PER_HARMONIC = 8
+SAMPLES_PER_HARMONIC = 12
 DELTA = (2 * np.pi / SAMPLES_PER_HARMONIC) ** 2 / 8  # sampling error bound, relative
 # Single-precision samples, cut to sort keys (below), are within ~1e-6 + 2^(bits - 23) of
 # max|x|: the competing-lobe test adds this much (relative) to its bound.
 SAMPLE_ROUND_OFF = 1e-5
 CHUNK_VALUES = 1 << 17  # samples per chunk (512 KiB of float32 and as much int32: in L2)
-QUANTA = 128  # tabulated phases per sample spacing (rounding a point moves it <= h / 256)
+QUANTA = 96  # tabulated phases per sample spacing (rounding a point moves it <= h / 192)
 # The refinement (_polish_block). First stage: one Halley-like step from the vertex on the
-# cubic Taylor model (the vertex is up to ~0.2 / l_max off with 8 samples a period of l_max),
-# moved at most LOBE_RANGE / l_max (0.3 h: the maximum stays in the lobe of its sample,
-# |vertex - sample| <= h / 2). Second stage, from the table point nearest that (within
-# h / 256 = 0.0031 / l_max, and the first step's error, ~(l_max e)^3 <= 0.003 / l_max):
-# |e| <= MODEL_RANGE / l_max, where the degree-K polynomial is exact to
+# cubic Taylor model (the vertex is up to ~0.09 / l_max off with 12 samples a period of
+# l_max), moved at most LOBE_RANGE / l_max (0.3 h: the maximum stays in the lobe of its
+# sample, |vertex - sample| <= h / 2). Second stage, from the table point nearest that
+# (within h / 192 = 0.0027 / l_max, and the first step's error, ~(l_max e)^3 <= 0.001 /
+# l_max): |e| <= MODEL_RANGE / l_max, where the degree-K polynomial is exact to
 # (l_max |e|)^(K+1) / (K+1)! sum_l |X_l| = 4e-19 of it (K = 6, 0.008).
 LOBE_RANGE = 0.3 * 2 * np.pi / SAMPLES_PER_HARMONIC
 MODEL_RANGE = 0.008
@@ -210,15 +210,18 @@ def _locate(pairs32t, n, basis_t, slack):
     offset : ndarray of float32, shape (series,)
         The top's parabola vertex, in sample spacings.
     second : ndarray of float32, shape (series,)
-        The second's vertex where it comes within ``slack`` of the top and is a local
-        maximum of the samples, NaN where it comes that close but is the flank of the top's
-        lobe, inf elsewhere.
+        Where the second comes within ``slack`` of the top: the vertex of the lobe to refine
+        for it (:func:`_second_lobe`), or NaN where it is the flank of the top's lobe; inf
+        elsewhere.
+    at_second : ndarray of intp, shape (series,)
+        That lobe's top sample (where ``second`` is finite).
     """
     count = pairs32t.shape[1]
     index_bits = (1 << _key_bits(n)) - 1
     key_mask = np.int32(0x7FFFFFFF & ~index_bits)  # sign bit and index bits cleared
     keys = np.zeros((3, count), np.int32)
     second = np.full(count, np.inf, np.float32)
+    at_second = np.zeros(count, np.intp)
     left, right = np.empty(count, np.float32), np.empty(count, np.float32)
     close = np.float32(1 - 2 * _round_off(n))
     # Chunks keep the (time, series) samples in cache (large fresh arrays cost page faults).
@@ -226,6 +229,7 @@ def _locate(pairs32t, n, basis_t, slack):
     buffer = np.empty(n * min(chunk, count), np.float32)
     rows = _sample_rows(n, min(chunk, count))
     close_by = []
+    ends = np.array([0, 1, -2, -1])
     for lo in range(0, count, chunk):
         width = min(chunk, count - lo)
         part = slice(lo, lo + width)
@@ -245,7 +249,7 @@ def _locate(pairs32t, n, basis_t, slack):
         # not read again. One scattered write of 2 gap + 1 entries a column.
         at = lobe.take(i1, axis=0)
         at += column[:, None]
-        edges = flat.take(at[:, ::at.shape[1] - 1])  # (width, 2): the hidden lobe's ends
+        edges = flat.take(at[:, ends])  # (width, 4): the hidden lobe's two outer samples a side
         key.reshape(-1)[at] = 0
         k2 = key.max(axis=0)
         keys[0, part], keys[1, part] = k1, k2
@@ -257,23 +261,49 @@ def _locate(pairs32t, n, basis_t, slack):
             _hide_lobe(third, i2, np.arange(near.size, dtype=np.int32), n)
             keys[2, lo + near] = third.max(axis=0)
             # The second's neighbours; one in the hidden lobe is that lobe's end.
-            ends = edges.take(near, axis=0)
-            close_by.append((lo + near, flat.take(before.take(i2) + near), ends[:, 1],
-                             flat.take(after.take(i2) + near), ends[:, 0]))
-    if close_by:  # the second's vertex, or NaN where it is the flank of the top's lobe
-        near, y0, end_hi, y2, end_lo = (np.concatenate(y) for y in zip(*close_by, strict=True))
-        gap = (_lobe_rows(n).shape[1] - 1) // 2
-        i1, i2 = keys[0, near] & index_bits, keys[1, near] & index_bits
-        np.copyto(y0, end_hi, where=i2 == (i1 + gap + 1) % n)
-        np.copyto(y2, end_lo, where=i2 == (i1 - gap - 1) % n)
-        y0, y1, y2 = ((y.view(np.int32) & key_mask).view(np.float32)
-                      for y in (y0, keys[1, near].view(np.float32), y2))
-        top = y1 * np.float32(1 + 2 * _round_off(n))  # float32's error counts as a peak
-        second[near] = np.where((top >= y0) & (top >= y2), _vertex(y0, y1, y2), np.nan)
+            close_by.append((lo + near, flat.take(before.take(i2) + near),
+                             flat.take(after.take(i2) + near), edges.take(near, axis=0)))
+    if close_by:
+        _second_lobe(second, at_second, keys, n, *(np.concatenate(y) for y in
+                                                     zip(*close_by, strict=True)))
     value = (keys & ~index_bits).view(np.float32)
     offset = _vertex((left.view(np.int32) & ~index_bits).view(np.float32), value[0],
                      (right.view(np.int32) & ~index_bits).view(np.float32))
-    return (keys & index_bits).astype(np.intp), value, offset, second
+    return (keys & index_bits).astype(np.intp), value, offset, second, at_second
+
+
+def _second_lobe(second, at_second, keys, n, near, y0, y2, ends):
+    """The lobe to refine for the competing one, in place: ``second``, ``at_second``.
+
+    ``near`` (m,) the series whose second lobe comes close; ``y0``, ``y2`` (m,) the sort keys
+    (as float32) before and after its largest sample ``i2``; ``ends`` (m, 4) those of the
+    two outer samples a side of the top's hidden lobe, taken before it was hidden. A
+    neighbour in the hidden lobe reads its end. ``i2`` is refined where it is a local maximum
+    of the samples; where it is the flank of a hidden end that is itself a local maximum,
+    that end is (a separate lobe within a spacing or two of the window: the top's own lobe
+    falls monotonically to its ends); otherwise it is the flank of the top's lobe (NaN).
+    Float32's error counts for a maximum.
+    """
+    index_bits = (1 << _key_bits(n)) - 1
+    gap = (_lobe_rows(n).shape[1] - 1) // 2
+    i1, i2 = keys[0, near] & index_bits, keys[1, near] & index_bits
+    high = i2 == (i1 + gap + 1) % n  # the sample before i2 is the hidden lobe's upper end
+    low = i2 == (i1 - gap - 1) % n  # the sample after i2 is its lower end
+    np.copyto(y0, ends[:, 3], where=high)
+    np.copyto(y2, ends[:, 0], where=low)
+    y0, y1, y2, ends = ((y.view(np.int32) & ~index_bits).view(np.float32)
+                        for y in (y0, keys[1, near].view(np.float32), y2, ends))
+    tol = np.float32(1 + 2 * _round_off(n))
+    peak = (y1 * tol >= y0) & (y1 * tol >= y2)
+    second[near] = np.where(peak, _vertex(y0, y1, y2), np.nan)
+    at_second[near] = i2
+    # The upper end (after the inner sample i1 + gap - 1, before i2), the lower (after i2).
+    for side, end, inner, centre, after in ((high, y0, ends[:, 2], i1 + gap, False),
+                                            (low, y2, ends[:, 1], i1 - gap, True)):
+        up = np.flatnonzero(side & ~peak & (end * tol >= inner))
+        left, right = (y1[up], inner[up]) if after else (inner[up], y1[up])
+        second[near[up]] = _vertex(left, end[up], right)
+        at_second[near[up]] = centre[up] % n
 
 
 def _polish(x, harmonics, n, tables, sample, offset, x32=None):
@@ -485,7 +515,7 @@ def _extremes(space, count, harmonics, n, tables):
     # ``slack`` of the best maximum so far (see _curvature_slack and _round_off).
     curvature = _curvature_slack(x32, harmonics, n)
     pairs32 = x32.view(np.float32).T.copy()  # (2 harmonic, series): a contiguous operand
-    index, value, offset, second = _locate(pairs32, n, tables[0], curvature)
+    index, value, offset, second, at_second = _locate(pairs32, n, tables[0], curvature)
     # The competing lobe can win only if its largest sample comes within ``slack`` of the
     # best maximum, which is at least the top sample (to the float32 round-off): those
     # series (``second`` finite where not a flank) get it refined in the same pass as every
@@ -497,7 +527,7 @@ def _extremes(space, count, harmonics, n, tables):
         rows, rows32 = space[:end], space32[:end]
     else:
         rows, rows32 = np.concatenate([x, x[peak]]), np.concatenate([x32, x32[peak]])
-    both = _polish(rows, harmonics, n, tables, np.concatenate([index[0], index[1, peak]]),
+    both = _polish(rows, harmonics, n, tables, np.concatenate([index[0], at_second[peak]]),
                    np.concatenate([offset, second[peak]]), rows32)
     best = both[:count]
     best[peak] = np.maximum(best[peak], both[count:])

@@ -180,3 +180,47 @@ def test_a_dominant_static_part_keeps_the_fluctuation_exact():
         mean = np.abs(x[:, 0].real)
         np.testing.assert_allclose(got - mean, want - mean, rtol=0,
                                    atol=1e-14 * np.abs(static) + 1e-12)
+
+
+def _twin_lobes(rng, rotations):
+    """``a1 cos t + a2 cos 2t + cos 3t`` whose largest |x| are the twins at +-t0, t0 in
+    (0.3, 0.5) (0.6 - 1 rad apart: 2-4 samples of 24), found on a grid of (a1, a2); rotated
+    at random and split by a perturbation of 0 .. 1e-4."""
+    t = np.linspace(0.0, np.pi, 1024, endpoint=False)  # even waveforms: half a period
+    a1, a2 = np.meshgrid(np.linspace(-12, 12, 121), np.linspace(-6, 6, 61))
+    a = np.stack([a1.ravel(), a2.ravel(), np.ones(a1.size)], axis=1)
+    top = t[np.abs(a @ np.cos(np.outer([1, 2, 3], t))).argmax(axis=1)]
+    a = a[(top > 0.3) & (top < 0.5)]
+    shift = rng.uniform(0, 2 * np.pi, (rotations, a.shape[0], 1))
+    x = (a * np.exp(-1j * np.array([1, 2, 3]) * shift)).reshape(-1, 3)
+    eps = rng.choice([0.0, 1e-9, 1e-6, 1e-4], size=(x.shape[0], 1))
+    return x + eps * (rng.normal(size=x.shape) + 1j * rng.normal(size=x.shape))
+
+
+def test_coarse_samples_far_vertex_and_lobes_next_to_the_hidden_one():
+    """12 samples a period of the top harmonic leave the parabola vertex up to ~0.09 / l_max
+    off on sharp peaks (harmonics in phase): exact (1e-12, the old 16-sample path's
+    accuracy). Twin lobes 2-4 samples apart put the competing lobe's top sample at the end
+    of the top's hidden lobe, refined from there: all but a few (the old path missed 2.3 %
+    of them, within a quarter wave of the top harmonic) exact, none below the reference by
+    more than the sampling bound. The caller's array is left as it was (the static part is
+    taken out of a copy)."""
+    rng = np.random.default_rng(21)
+    harmonics = np.array([1, 2, 3])
+    m = 1500
+    shift = rng.uniform(0, 2 * np.pi, (m, 1))
+    sharp = rng.uniform(0.6, 1.0, (m, 3)) * np.exp(-1j * harmonics * shift)
+    noise = rng.normal(size=(m, 3)) + 1j * rng.normal(size=(m, 3))
+    x = np.concatenate([sharp, noise * np.array([0.2, 0.5, 1.0])])
+    got = periodic_extremes(x, harmonics, axis=1)
+    np.testing.assert_allclose(got, _reference(x, harmonics), rtol=1e-12, atol=0)
+    twins = _twin_lobes(rng, 20)
+    got, want = periodic_extremes(twins, harmonics, axis=1), _reference(twins, harmonics)
+    exact = np.abs(got - want) <= 1e-12 * want
+    assert exact.sum() >= 0.99 * twins.shape[0]
+    assert (got >= want * (1 - (2 * np.pi / 36) ** 2 / 8)).all()
+    static = np.concatenate([np.full((m, 1), 5.0), noise], axis=1)  # |X_0| >= sum |X_l| often
+    kept = static.copy()
+    got = periodic_extremes(static, np.array([0, 1, 2, 3]), axis=1)
+    np.testing.assert_array_equal(static, kept)
+    np.testing.assert_allclose(got, _reference(kept, np.array([0, 1, 2, 3])), rtol=1e-12, atol=0)
