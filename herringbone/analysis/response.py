@@ -22,6 +22,7 @@ are left out of the modal sum.
 from __future__ import annotations
 
 import warnings
+import weakref
 
 import numpy as np
 
@@ -41,6 +42,8 @@ from herringbone.results.response import ResponseResult, response_dataset
 METHODS = ("modal", "direct")
 # Modal forces below this fraction of a harmonic's largest are round-off (forbidden modes).
 PRUNE_RTOL = 1e-13
+# Mesh frequencies per block of the modal products (the temporaries, ~0.5 MB, in cache).
+FREQUENCY_BLOCK = 256
 
 
 # Compatibility aliases (moved to the model; use the Model methods in new code).
@@ -89,6 +92,24 @@ def _check_frequencies(mesh_frequency_hz) -> np.ndarray:
     return f
 
 
+def _modal_constants(model: Model, modal):
+    """``(phi, omega, zeta)`` of the elastic modes, cached on ``modal`` for this ``model``.
+
+    ``phi = V Q`` (mesh, mode), ``omega`` (mode,) rad/s and the damping ratios ``zeta``
+    (mode,) do not change between sweeps of the same model and modes (both immutable); the
+    cache holds a weak reference to the model, so another model never reads it.
+    """
+    cached = modal.__dict__.get("_modal_sum_constants")
+    if cached is not None and cached[0]() is model:
+        return cached[1]
+    keep = modal.elastic
+    q = modal.shapes[:, keep]
+    omega = modal.dataset["omega"].values[keep]
+    constants = (model.V @ q, q, omega, model.modal_damping_ratio(omega))
+    modal.__dict__["_modal_sum_constants"] = (weakref.ref(model), constants)
+    return constants
+
+
 def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None):
     """Modal summation over the elastic modes, vectorised over the sweep.
 
@@ -104,46 +125,45 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
     Returns
     -------
     deflection : ndarray of complex, shape (mesh_frequency, harmonic, mesh)
-        ``p = V q - E``, m.
+        ``p = V q - E``, m. Laid out (harmonic, mesh_frequency, mesh) in memory (a
+        transposed view), so each harmonic's block is contiguous.
     extra : ndarray of complex, shape (mesh_frequency, harmonic, row)
-        ``rows @ q`` (empty when ``rows`` is None).
+        ``rows @ q`` (empty when ``rows`` is None), laid out like ``deflection``.
 
     Notes
     -----
     Per harmonic, modes whose modal force is below :data:`PRUNE_RTOL` of the largest are
     skipped: those are the families and parities the selection rules forbid (their modal
     force is round-off), so the sum is the same to round-off and several times cheaper.
+    The frequencies run in blocks of :data:`FREQUENCY_BLOCK`: the temporaries stay in cache
+    and are reused, and each product is written straight into its place in the output.
     """
-    keep = modal.elastic
-    q = modal.shapes[:, keep]
-    omega = modal.dataset["omega"].values[keep]
-    zeta = model.modal_damping_ratio(omega)
-    k = model.meshes.stiffness
-    phi = model.V @ q  # (mesh, mode)
-    forcing = (k * E) @ phi  # modal forces (harmonic, mode)
-    out_q = rows @ q if rows is not None else np.zeros((0, q.shape[1]))  # (row, mode)
+    phi, q, omega, zeta = _modal_constants(model, modal)
+    forcing = (model.meshes.stiffness * E) @ phi  # modal forces (harmonic, mode)
+    n_mesh = phi.shape[0]
     # Mesh deflections and extra rows from the same products: one (mode, mesh + row) operator.
-    ops = np.vstack([phi, out_q])
-    f = np.asarray(mesh_frequency_hz, dtype=float)
+    ops = phi if rows is None else np.vstack([phi, rows @ q])
     n_out = ops.shape[0]
-    out = np.empty((f.size, len(harmonics), n_out), dtype=complex)
+    f = np.asarray(mesh_frequency_hz, dtype=float)
+    n_f, n_h = f.size, len(harmonics)
+    fused = n_out == n_mesh
+    deflection = np.empty((n_h, n_f, n_mesh), dtype=complex)
+    extra = np.empty((n_h, n_f, n_out - n_mesh), dtype=complex)
+    # Blocks of nearly equal size: a last block of one row would take BLAS's matrix-vector
+    # path, whose sums round differently from the matrix product's.
+    n_blocks = -(-n_f // FREQUENCY_BLOCK)
+    edges = [n_f * j // n_blocks for j in range(n_blocks + 1)]
+    block = max(np.diff(edges), default=0)
+    product = None if fused else np.empty((block, n_out), dtype=complex)
     for i, order in enumerate(harmonics):
         size = np.abs(forcing[i])
         live = size > PRUNE_RTOL * max(float(size.max()), 1e-300)
         n_live = int(live.sum())
-        w = 2 * np.pi * order * f[:, None]  # (mesh_frequency, 1)
         wv, zv = omega[live], zeta[live]
         # eta = P / d, d = w_v^2 - W^2 + 2 i zeta w_v W: with 1 / d = A - i B
         # (A = Re d / |d|^2, B = Im d / |d|^2) the per-mode P folds into the operator, so one
         # real product [A B] @ weights gives the (re, im) pairs of Phi eta (complex layout).
-        d_re = wv**2 - w**2  # (mesh_frequency, mode)
-        d_im = (2 * zv * wv) * w
-        g = d_re * d_re
-        g += d_im * d_im
-        np.reciprocal(g, out=g)
-        ab = np.empty((f.size, 2 * n_live))
-        np.multiply(d_re, g, out=ab[:, :n_live])
-        np.multiply(d_im, g, out=ab[:, n_live:])
+        wv2, cv = wv**2, 2 * zv * wv
         p_re, p_im = forcing[i, live].real[:, None], forcing[i, live].imag[:, None]
         op = ops[:, live].T  # (live mode, mesh + row), real
         weights = np.empty((2 * n_live, n_out, 2))  # rows (A, B); columns (re, im) pairs
@@ -151,14 +171,30 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         weights[:n_live, :, 1] = p_im * op
         weights[n_live:, :, 0] = p_im * op
         weights[n_live:, :, 1] = -p_re * op
-        out[:, i] = (ab @ weights.reshape(2 * n_live, 2 * n_out)).view(complex)
-    n_mesh = phi.shape[0]
-    if n_out == n_mesh:  # mesh deflections alone: subtract in place (no second array)
-        out -= E
-        return out, out[..., n_mesh:]
-    deflection = out[..., :n_mesh] - E
-    extra = out[..., n_mesh:]
-    return deflection, extra
+        weights = weights.reshape(2 * n_live, 2 * n_out)
+        big_w = 2 * np.pi * order * f
+        d_re, d_im, g = (np.empty((block, n_live)) for _ in range(3))
+        ab = np.empty((block, 2 * n_live))
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            m = hi - lo
+            w = big_w[lo:lo + m, None]
+            dr, di, gm, abm = d_re[:m], d_im[:m], g[:m], ab[:m]
+            np.subtract(wv2, w**2, out=dr)
+            np.multiply(cv, w, out=di)
+            np.multiply(dr, dr, out=gm)
+            gm += di * di
+            np.reciprocal(gm, out=gm)
+            np.multiply(dr, gm, out=abm[:, :n_live])
+            np.multiply(di, gm, out=abm[:, n_live:])
+            if fused:  # mesh deflections alone: the product lands in place, E subtracted
+                dst = deflection[i, lo:lo + m]
+                np.matmul(abm, weights, out=dst.view(float))
+                dst -= E[i]
+            else:
+                np.matmul(abm, weights, out=product[:m].view(float))
+                np.subtract(product[:m, :n_mesh], E[i], out=deflection[i, lo:lo + m])
+                extra[i, lo:lo + m] = product[:m, n_mesh:]
+    return deflection.transpose(1, 0, 2), extra.transpose(1, 0, 2)
 
 
 def direct_solve(
