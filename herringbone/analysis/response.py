@@ -92,22 +92,35 @@ def _check_frequencies(mesh_frequency_hz) -> np.ndarray:
     return f
 
 
-def _modal_constants(model: Model, modal):
-    """``(phi, omega, zeta)`` of the elastic modes, cached on ``modal`` for this ``model``.
+class _PerModel:
+    """Constants derived from one model, held on a result: a weak reference to the model (so
+    another model never reads them) and dropped when pickled or copied (rebuilt on use)."""
 
-    ``phi = V Q`` (mesh, mode), ``omega`` (mode,) rad/s and the damping ratios ``zeta``
-    (mode,) do not change between sweeps of the same model and modes (both immutable); the
-    cache holds a weak reference to the model, so another model never reads it.
+    __slots__ = ("model", "value")
+
+    def __init__(self, model: Model, value):
+        self.model, self.value = weakref.ref(model), value
+
+    def __reduce__(self):
+        return type(None), ()
+
+
+def _modal_constants(model: Model, modal):
+    """``(phi, q, omega, zeta)`` of the elastic modes, cached on ``modal`` for ``model``.
+
+    ``phi = V Q`` (mesh, mode), the shapes ``Q`` (dof, mode), ``omega`` (mode,) rad/s and the
+    damping ratios ``zeta`` (mode,) are the same for every sweep of the same model and modes
+    (both immutable).
     """
     cached = modal.__dict__.get("_modal_sum_constants")
-    if cached is not None and cached[0]() is model:
-        return cached[1]
+    if cached is not None and cached.model() is model:
+        return cached.value
     keep = modal.elastic
     q = modal.shapes[:, keep]
     omega = modal.dataset["omega"].values[keep]
-    constants = (model.V @ q, q, omega, model.modal_damping_ratio(omega))
-    modal.__dict__["_modal_sum_constants"] = (weakref.ref(model), constants)
-    return constants
+    value = (model.V @ q, q, omega, model.modal_damping_ratio(omega))
+    modal.__dict__["_modal_sum_constants"] = _PerModel(model, value)
+    return value
 
 
 def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None):

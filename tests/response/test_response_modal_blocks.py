@@ -8,6 +8,8 @@ every elastic mode: ``eta_v = P_v / (w_v^2 - W^2 + 2 i zeta_v w_v W)``, ``q = Q 
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -95,7 +97,7 @@ def test_blocks_only_change_layout(sondkar_model, sondkar_modes, monkeypatch):
 
 def test_cached_constants_follow_the_model(sondkar_modes):
     """The constants cached on a modal result are not reused for another model (here the
-    same shapes with modal damping, so only the damping ratios differ)."""
+    same shapes with modal damping, so only the damping ratios differ), nor pickled."""
     light = build_model(variant())
     heavy = build_model(variant({"damping": {"model": "modal", "ratio": 0.05}}))
     modes = modal_analysis(light)
@@ -107,3 +109,7 @@ def test_cached_constants_follow_the_model(sondkar_modes):
     assert np.abs(other - first).max() > 0.1 * np.abs(first).max()
     again = modal_solve(light, modes, f, te.harmonics, te.amplitudes)[0]
     np.testing.assert_array_equal(again, first)
+    # The cache (a weak reference) is dropped on pickling, and rebuilt for the copies.
+    model_copy, modes_copy = pickle.loads(pickle.dumps((light, modes)))
+    copied = modal_solve(model_copy, modes_copy, f, te.harmonics, te.amplitudes)[0]
+    np.testing.assert_array_equal(copied, first)
