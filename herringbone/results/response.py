@@ -12,8 +12,12 @@ load ``W`` excluded); ``force_max`` is ``max_t |F_j(t)|`` over one mesh period,
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
+import pandas as pd
 import xarray as xr
+from xarray.indexes import PandasIndex
 
 from herringbone.results.base import DatasetResult
 from herringbone.results.metadata import metadata_of
@@ -24,8 +28,67 @@ __all__ = ["ResponseResult", "periodic_extremes", "response_dataset", "rms"]
 
 
 def rms(amplitudes: np.ndarray, axis: int = -2) -> np.ndarray:
-    """True RMS of the fluctuating part, ``sqrt(sum_l |X_l|^2 / 2)``."""
-    return np.sqrt(0.5 * np.sum(np.abs(amplitudes) ** 2, axis=axis))
+    """True RMS of the fluctuating part, ``sqrt(sum_l |X_l|^2 / 2)``.
+
+    Summed from the real and imaginary parts harmonic by harmonic (no ``|X_l|`` and no
+    temporaries of the input's size).
+    """
+    a = np.moveaxis(np.asarray(amplitudes), axis, 0)  # (harmonic, ...)
+    total = np.zeros(a.shape[1:])
+    square = np.empty(a.shape[1:])
+    parts = (a.real, a.imag) if np.iscomplexobj(a) else (a,)
+    for h in range(a.shape[0]):
+        for part in parts:
+            np.multiply(part[h], part[h], out=square)
+            total += square
+    total *= 0.5
+    return np.sqrt(total, out=total)
+
+
+@lru_cache(maxsize=32)
+def _fixed_coordinates(labels: tuple, kind: tuple, planet: tuple, side: tuple,
+                       harmonics: tuple) -> xr.Coordinates:
+    """The ``harmonic`` and ``mesh`` coordinates (with their indexes) and the mesh's
+    ``kind``, ``planet`` and ``side``: the same for every sweep of a gear set, built once."""
+    return xr.Coordinates({
+        "harmonic": np.asarray(harmonics, dtype=int),
+        "mesh": list(labels),
+        "kind": ("mesh", np.asarray(kind).astype(str)),
+        "planet": ("mesh", np.asarray(planet).astype(int)),
+        "side": ("mesh", np.asarray(side).astype(str)),
+    })
+
+
+def _coordinates(meshes, mesh_frequency_hz, harmonics) -> tuple[dict, dict]:
+    """Coordinate variables and their indexes: ``mesh_frequency`` (Hz), ``harmonic``,
+    ``mesh`` and the mesh's ``kind``, ``planet`` and ``side``."""
+    fixed = _fixed_coordinates(
+        tuple(meshes.labels), tuple(meshes.kind.tolist()), tuple(meshes.planet.tolist()),
+        tuple(meshes.side.tolist()), tuple(int(h) for h in harmonics))
+    f = np.asarray(mesh_frequency_hz, dtype=float)
+    frequency = PandasIndex(pd.Index(f, name="mesh_frequency"), "mesh_frequency")
+    variables = frequency.create_variables(
+        {"mesh_frequency": xr.Variable("mesh_frequency", f, {"units": "Hz"})})
+    indexes = {"mesh_frequency": frequency, **fixed.xindexes}
+    for name, var in fixed.variables.items():  # values copied: each dataset owns its own
+        variables[name] = var.copy(deep=name not in indexes)
+    return variables, indexes
+
+
+def _dataset(data: dict, coords: dict, indexes: dict, attrs: dict) -> xr.Dataset:
+    """``xr.Dataset(data, coords)`` from variables whose dimensions agree and prebuilt
+    indexes, without xarray's re-validation and alignment (a third of a millisecond a
+    sweep); the public constructor where that entry point is missing."""
+    construct = getattr(xr.Dataset, "_construct_direct", None)
+    if construct is None:  # pragma: no cover - other xarray versions
+        ds = xr.Dataset(data, coords=xr.Coordinates(coords, indexes=indexes))
+        ds.attrs.update(attrs)
+        return ds
+    dims: dict = {}
+    for var in (*coords.values(), *data.values()):
+        dims.update(var.sizes)
+    return construct({**coords, **data}, set(coords), dims=dims, attrs=attrs,
+                     indexes=indexes)
 
 
 def response_dataset(
@@ -79,24 +142,13 @@ def response_dataset(
         "dte_max": xr.Variable(per_mesh, dte_max, {
             "units": "m", "long_name": "maximum dynamic transmission error"}),
     }
-    coords = {
-        "mesh_frequency": xr.Variable("mesh_frequency",
-                                      np.asarray(mesh_frequency_hz, dtype=float), {"units": "Hz"}),
-        "harmonic": np.asarray(harmonics, dtype=int),
-        "mesh": list(meshes.labels),
-        "kind": ("mesh", meshes.kind.astype(str)),
-        "planet": ("mesh", meshes.planet.astype(int)),
-        "side": ("mesh", meshes.side.astype(str)),
-    }
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(
-        {
-            "gear_set": model.gear_set.name,
-            "static_mesh_load_n": float(static_load),
-            "rms_convention": "sqrt(sum_l |F_l|^2 / 2) (Sondkar Eq. 4.15 omits the 1/2)",
-        }
-    )
-    ds.attrs.update(attrs or {})
+    coords, indexes = _coordinates(meshes, mesh_frequency_hz, harmonics)
+    ds = _dataset(data, coords, indexes, {
+        "gear_set": model.gear_set.name,
+        "static_mesh_load_n": float(static_load),
+        "rms_convention": "sqrt(sum_l |F_l|^2 / 2) (Sondkar Eq. 4.15 omits the 1/2)",
+        **(attrs or {}),
+    })
     return ds
 
 
