@@ -188,21 +188,20 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         big_w = 2 * np.pi * order * f
         big_w2 = big_w**2
         wv2c, cvc = wv2[:, None], cv[:, None]
-        # Mode-major (mode, frequency) temporaries: long inner loops over the frequencies.
-        d_re, d_im, g, d_im2 = (np.empty((n_live, block)) for _ in range(4))
-        ab_t = np.empty((2 * n_live, block))
+        # Mode-major temporaries (long inner loops over the block's frequencies): d = (Re d,
+        # Im d) stacked, turned in place into [A B] (2 live mode, frequency); its squares.
+        d, square = np.empty((2, n_live, block)), np.empty((2, n_live, block))
+        g = np.empty((n_live, block))
         for lo, hi in zip(edges[:-1], edges[1:], strict=True):
             m = hi - lo
-            dr, di, gm, di2, abm = d_re[:, :m], d_im[:, :m], g[:, :m], d_im2[:, :m], ab_t[:, :m]
-            np.subtract(wv2c, big_w2[lo:hi], out=dr)
-            np.multiply(cvc, big_w[lo:hi], out=di)
-            np.multiply(dr, dr, out=gm)
-            np.multiply(di, di, out=di2)
-            gm += di2
+            dm, sm, gm = d[..., :m], square[..., :m], g[:, :m]
+            np.subtract(wv2c, big_w2[lo:hi], out=dm[0])
+            np.multiply(cvc, big_w[lo:hi], out=dm[1])
+            np.multiply(dm, dm, out=sm)
+            np.add(sm[0], sm[1], out=gm)
             np.reciprocal(gm, out=gm)
-            np.multiply(dr, gm, out=abm[:n_live])
-            np.multiply(di, gm, out=abm[n_live:])
-            abm = abm.T
+            dm *= gm
+            abm = dm.reshape(2 * n_live, m).T  # (frequency, 2 live mode), a view
             if fused:  # mesh deflections alone: the product lands in place, E subtracted
                 dst = deflection[i, lo:lo + m]
                 np.matmul(abm, weights, out=dst.view(float))
