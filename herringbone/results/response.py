@@ -30,19 +30,30 @@ __all__ = ["ResponseResult", "periodic_extremes", "response_dataset", "rms"]
 def rms(amplitudes: np.ndarray, axis: int = -2) -> np.ndarray:
     """True RMS of the fluctuating part, ``sqrt(sum_l |X_l|^2 / 2)``.
 
-    Summed from the real and imaginary parts harmonic by harmonic (no ``|X_l|`` and no
-    temporaries of the input's size).
+    Summed as ``sum_l Re^2 + sum_l Im^2``, harmonic by harmonic: no ``|X_l|`` and no
+    temporaries of the input's size (the same bits whatever the memory layout).
     """
     a = np.moveaxis(np.asarray(amplitudes), axis, 0)  # (harmonic, ...)
-    total = np.zeros(a.shape[1:])
-    square = np.empty(a.shape[1:])
-    parts = (a.real, a.imag) if np.iscomplexobj(a) else (a,)
-    for h in range(a.shape[0]):
-        for part in parts:
-            np.multiply(part[h], part[h], out=square)
-            total += square
-    total *= 0.5
-    return np.sqrt(total, out=total)
+    if not np.iscomplexobj(a):
+        return np.sqrt(0.5 * _sum_of_squares(a))
+    if a.ndim > 1 and a.strides[-1] == a.itemsize:  # Re, Im interleaved in one real view
+        total = _sum_of_squares(a.view(a.real.dtype))
+        sums = total[..., 0::2] + total[..., 1::2]
+    else:
+        sums = _sum_of_squares(a.real)
+        sums += _sum_of_squares(a.imag)
+    sums *= 0.5
+    return np.sqrt(sums, out=sums)[()]  # a scalar for 1-D input
+
+
+def _sum_of_squares(x: np.ndarray) -> np.ndarray:
+    """``sum_h x[h]^2`` accumulated in order of ``h``, shape ``x.shape[1:]``."""
+    total = np.zeros(x.shape[1:])
+    square = np.empty(x.shape[1:])
+    for h in range(x.shape[0]):
+        np.multiply(x[h], x[h], out=square)
+        total += square
+    return total
 
 
 @lru_cache(maxsize=32)

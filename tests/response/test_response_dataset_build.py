@@ -8,6 +8,7 @@ plain ways: xarray's public constructor and ``sqrt(sum |X|^2 / 2)``.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from herringbone.analysis.response import forced_response
@@ -55,8 +56,13 @@ def test_rms_equals_modulus_formula():
     want = np.sqrt(0.5 * np.sum(np.abs(x) ** 2, axis=1))
     # Sums of 10 squares in another order: a few ulp apart.
     np.testing.assert_allclose(rms(x, axis=1), want, rtol=1e-15, atol=0)
-    layout = np.ascontiguousarray(x.transpose(1, 0, 2)).transpose(1, 0, 2)  # strided input
+    # The same bits whatever the layout: harmonic-major, and a strided last axis (the path
+    # without the interleaved real view).
+    layout = np.ascontiguousarray(x.transpose(1, 0, 2)).transpose(1, 0, 2)
     np.testing.assert_array_equal(rms(layout, axis=1), rms(x, axis=1))
+    np.testing.assert_array_equal(rms(x[..., ::2], axis=1), rms(x, axis=1)[..., ::2])
+    assert rms(x[0, :, 0], axis=0) == pytest.approx(np.sqrt(0.5 * np.sum(np.abs(x[0, :, 0]) ** 2)),
+                                                    rel=1e-15)
     np.testing.assert_allclose(rms(x), np.sqrt(0.5 * np.sum(np.abs(x) ** 2, axis=-2)),
                                rtol=1e-15, atol=0)
     real = x.real
