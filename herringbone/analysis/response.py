@@ -123,7 +123,7 @@ def _modal_constants(model: Model, modal):
     return value
 
 
-def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None):
+def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None, out=None):
     """Modal summation over the elastic modes, vectorised over the sweep.
 
     Parameters
@@ -134,12 +134,14 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         Phased transmission-error harmonics, m.
     rows : ndarray, shape (row, dof), optional
         Extra output operators (e.g. stacked element springs ``diag(k) B``).
+    out : ndarray of complex, shape (harmonic, mesh_frequency, mesh), optional
+        Where the deflections are written (C-contiguous), e.g. part of a larger buffer.
 
     Returns
     -------
     deflection : ndarray of complex, shape (mesh_frequency, harmonic, mesh)
         ``p = V q - E``, m. Laid out (harmonic, mesh_frequency, mesh) in memory (a
-        transposed view), so each harmonic's block is contiguous.
+        transposed view of ``out`` when given), so each harmonic's block is contiguous.
     extra : ndarray of complex, shape (mesh_frequency, harmonic, row)
         ``rows @ q`` (empty when ``rows`` is None), laid out like ``deflection``.
 
@@ -160,7 +162,11 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
     f = np.asarray(mesh_frequency_hz, dtype=float)
     n_f, n_h = f.size, len(harmonics)
     fused = n_out == n_mesh
-    deflection = np.empty((n_h, n_f, n_mesh), dtype=complex)
+    shape = (n_h, n_f, n_mesh)
+    if out is not None and (out.shape != shape or out.dtype != complex
+                            or not out.flags.c_contiguous):
+        raise ValueError(f"out must be a C-contiguous complex array of shape {shape}")
+    deflection = np.empty(shape, dtype=complex) if out is None else out
     extra = np.empty((n_h, n_f, n_out - n_mesh), dtype=complex)
     # Blocks of nearly equal size: a last block of one row would take BLAS's matrix-vector
     # path, whose sums round differently from the matrix product's.
@@ -264,6 +270,20 @@ def _note_turning_carrier(model: Model) -> dict:
     return {"carrier_frame_terms": "omitted (zero-speed limit)"}
 
 
+def _sweep_pair(n_harmonics: int, n_frequencies: int, n_meshes: int):
+    """Buffers for a sweep's deflections and mesh forces, views of one allocation.
+
+    Returns ``out`` (harmonic, mesh_frequency, mesh), C-contiguous, for :func:`modal_solve`,
+    and the mesh-force array (mesh_frequency, harmonic, mesh) laid out like its result.
+    One block of twice the size instead of two: glibc raises its trim threshold to twice the
+    largest block it has unmapped, so a loop of sweeps reuses the heap instead of returning
+    it to the system and taking every page again as a fault (~1,000 a 2000-point sweep,
+    about 1 ms).
+    """
+    pair = np.empty((2, n_harmonics, n_frequencies, n_meshes), dtype=complex)
+    return pair[0], pair[1].transpose(1, 0, 2)
+
+
 def check_sweep_memory(model: Model, n_frequencies: int, n_harmonics: int) -> None:
     """Refuse a sweep whose complex (frequency, harmonic, DOF) arrays will not fit in memory.
 
@@ -335,8 +355,12 @@ def forced_response(
     rows = element_rows(model, springs)[1] if springs else None  # summed per slot
     need_modes = method == "modal" or peaks or model.gear_set.damping.model == "modal"
     modes = modes_of(model, modal) if need_modes or (f == 0).any() else None
+    mesh_force = None
     if method == "modal":
-        deflection, extra = modal_solve(model, modes, f, te.harmonics, te.amplitudes, rows)
+        # Deflections and mesh forces in one allocation (see _sweep_pair).
+        out, mesh_force = _sweep_pair(te.harmonics.size, f.size, model.V.shape[0])
+        deflection, extra = modal_solve(model, modes, f, te.harmonics, te.amplitudes, rows, out)
+        np.multiply(model.meshes.stiffness, deflection, out=mesh_force)
     else:
         rigid = modes.shapes[:, ~modes.elastic] if modes is not None else None
         c = model.damping_matrix(modes)
@@ -344,6 +368,7 @@ def forced_response(
     ds = sweep_dataset(
         model, f, te, deflection, springs, extra, method=method, stagger=stagger,
         analysis="linear time-invariant", modes=modes if peaks else None, attrs=turning,
+        mesh_force=mesh_force,
     )
     return ResponseResult(ds)
 
@@ -360,7 +385,7 @@ def _with_element_forces(ds, model, springs, extra, harmonics):
 
 
 def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, stagger, analysis,
-                  modes=None, attrs=None, variables=None):
+                  modes=None, attrs=None, variables=None, mesh_force=None):
     """The response dataset of a linear sweep: mesh and element forces, attributes, peaks.
 
     Parameters
@@ -375,13 +400,15 @@ def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, st
         Given: resonance peaks are labelled with these modes (``peak`` dimension).
     attrs, variables : dict, optional
         Further attributes, and data variables added before the peaks are labelled.
+    mesh_force : ndarray of complex, shape (mesh_frequency, harmonic, mesh), optional
+        ``k * deflection`` where the caller has it already (computed here otherwise).
     """
     used_stagger = model.gear_set.excitation.stagger if stagger is None else float(stagger)
     ds = response_dataset(
         model,
         f,
         te.harmonics,
-        mesh_force=model.meshes.stiffness * deflection,
+        mesh_force=model.meshes.stiffness * deflection if mesh_force is None else mesh_force,
         mesh_deflection=deflection,
         static_load=dynamic_factor_load(model.gear_set, model.geometry),
         mesh_stiffness=model.meshes.stiffness,

@@ -80,9 +80,11 @@ def test_blocked_modal_sum_equals_per_frequency_formula(sondkar_model, sondkar_m
     assert alone_x.shape == (f.size, te.harmonics.size, 0)
 
 
-def test_blocks_only_change_layout(sondkar_model, sondkar_modes, monkeypatch):
-    """Blocks of any size give the same bits as one block (row-blocking of the real
-    product leaves each row's sums alone; no block is a single row)."""
+def test_block_size_changes_only_round_off(sondkar_model, sondkar_modes, monkeypatch):
+    """Blocks of any size give one whole product's numbers: the same sums row by row (no
+    block is a single row, which BLAS would take as a matrix-vector product). Bit-equal in
+    practice; the BLAS kernel may round a few edge columns differently with the number of
+    rows, so the bound is a few ulp of each harmonic's largest value."""
     model, modes = sondkar_model, sondkar_modes
     te = transmission_error(model)
     rows = model.element_operator(model.element_springs())
@@ -92,7 +94,8 @@ def test_blocks_only_change_layout(sondkar_model, sondkar_modes, monkeypatch):
     monkeypatch.setattr(response, "FREQUENCY_BLOCK", 13)
     blocked = modal_solve(model, modes, f, te.harmonics, te.amplitudes, rows)
     for a, b in zip(whole, blocked, strict=True):
-        np.testing.assert_array_equal(a, b)
+        scale = np.abs(a).max(axis=(0, 2))  # per harmonic
+        assert (np.abs(a - b).max(axis=(0, 2)) <= 1e-15 * scale).all()
 
 
 def test_cached_constants_follow_the_model(sondkar_modes):
@@ -113,3 +116,18 @@ def test_cached_constants_follow_the_model(sondkar_modes):
     model_copy, modes_copy = pickle.loads(pickle.dumps((light, modes)))
     copied = modal_solve(model_copy, modes_copy, f, te.harmonics, te.amplitudes)[0]
     np.testing.assert_array_equal(copied, first)
+
+
+def test_out_buffer_receives_the_deflections(sondkar_model, sondkar_modes):
+    """``out`` (harmonic, frequency, mesh) is written in place and returned as the view."""
+    model, modes = sondkar_model, sondkar_modes
+    te = transmission_error(model)
+    f = _sweep(modes, 9)
+    plain, _ = modal_solve(model, modes, f, te.harmonics, te.amplitudes)
+    out = np.full((te.harmonics.size, f.size, model.V.shape[0]), np.nan, dtype=complex)
+    into, _ = modal_solve(model, modes, f, te.harmonics, te.amplitudes, out=out)
+    assert np.shares_memory(into, out)
+    np.testing.assert_array_equal(into, plain)
+    np.testing.assert_array_equal(out.transpose(1, 0, 2), plain)
+    with pytest.raises(ValueError, match="C-contiguous complex array of shape"):
+        modal_solve(model, modes, f, te.harmonics, te.amplitudes, out=out[:, :-1])
