@@ -192,17 +192,22 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None,
         weights[n_live:, :, 1] = -p_re * op
         weights = weights.reshape(2 * n_live, 2 * n_out)
         big_w = 2 * np.pi * order * f
-        big_w2 = big_w**2
-        wv2c, cvc = wv2[:, None], cv[:, None]
-        # Mode-major temporaries (long inner loops over the block's frequencies): d = (Re d,
-        # Im d) stacked, turned in place into [A B] (2 live mode, frequency); its squares.
+        # d = (Re d, Im d) = [[w_v^2, -1, 0], [0, 0, 2 zeta_v w_v]] @ [1, W^2, W]: one real
+        # product with a single rounding per entry (the other terms are exact: products by
+        # 1, -1 and 0), so the same bits as w_v^2 - W^2 and (2 zeta_v w_v) W, twice as fast
+        # as the broadcast ufuncs.
+        terms = np.zeros((2, n_live, 3))
+        terms[0, :, 0], terms[0, :, 1], terms[1, :, 2] = wv2, -1.0, cv
+        terms = terms.reshape(2 * n_live, 3)
+        powers = np.stack([np.ones_like(big_w), big_w**2, big_w])  # (3, mesh_frequency)
+        # Mode-major temporaries (long inner loops over the block's frequencies): d, turned
+        # in place into [A B] (2 live mode, frequency); its squares; 1 / |d|^2.
         d, square = np.empty((2, n_live, block)), np.empty((2, n_live, block))
         g = np.empty((n_live, block))
         for lo, hi in zip(edges[:-1], edges[1:], strict=True):
             m = hi - lo
             dm, sm, gm = d[..., :m], square[..., :m], g[:, :m]
-            np.subtract(wv2c, big_w2[lo:hi], out=dm[0])
-            np.multiply(cvc, big_w[lo:hi], out=dm[1])
+            np.matmul(terms, powers[:, lo:hi], out=dm.reshape(2 * n_live, m))
             np.multiply(dm, dm, out=sm)
             np.add(sm[0], sm[1], out=gm)
             np.reciprocal(gm, out=gm)
