@@ -45,9 +45,11 @@ def test_dataset_equals_public_construction(sondkar_model, sondkar_modes):
     assert one["mesh_force"].item() == ds["mesh_force"].values[2, 1, 3]
     # Each dataset owns its coordinate values: changing one leaves the next alone.
     ds["planet"].values[:] = -1
+    ds["mesh"].attrs["note"] = "changed"
     again = forced_response(model, f, modal=sondkar_modes, element_forces=False,
                             peaks=False).dataset
     np.testing.assert_array_equal(again["planet"].values, model.meshes.planet)
+    assert again["mesh"].attrs == {}
 
 
 def test_rms_equals_modulus_formula():
