@@ -22,6 +22,7 @@ are left out of the modal sum.
 from __future__ import annotations
 
 import warnings
+import weakref
 
 import numpy as np
 
@@ -41,6 +42,8 @@ from herringbone.results.response import ResponseResult, response_dataset
 METHODS = ("modal", "direct")
 # Modal forces below this fraction of a harmonic's largest are round-off (forbidden modes).
 PRUNE_RTOL = 1e-13
+# Mesh frequencies per block of the modal products (the temporaries, ~0.5 MB, in cache).
+FREQUENCY_BLOCK = 256
 
 
 # Compatibility aliases (moved to the model; use the Model methods in new code).
@@ -89,7 +92,38 @@ def _check_frequencies(mesh_frequency_hz) -> np.ndarray:
     return f
 
 
-def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None):
+class _PerModel:
+    """Constants derived from one model, held on a result: a weak reference to the model (so
+    another model never reads them) and dropped when pickled or copied (rebuilt on use)."""
+
+    __slots__ = ("model", "value")
+
+    def __init__(self, model: Model, value):
+        self.model, self.value = weakref.ref(model), value
+
+    def __reduce__(self):
+        return type(None), ()
+
+
+def _modal_constants(model: Model, modal):
+    """``(phi, q, omega, zeta)`` of the elastic modes, cached on ``modal`` for ``model``.
+
+    ``phi = V Q`` (mesh, mode), the shapes ``Q`` (dof, mode), ``omega`` (mode,) rad/s and the
+    damping ratios ``zeta`` (mode,) are the same for every sweep of the same model and modes
+    (both immutable).
+    """
+    cached = modal.__dict__.get("_modal_sum_constants")
+    if cached is not None and cached.model() is model:
+        return cached.value
+    keep = modal.elastic
+    q = modal.shapes[:, keep]
+    omega = modal.dataset["omega"].values[keep]
+    value = (model.V @ q, q, omega, model.modal_damping_ratio(omega))
+    modal.__dict__["_modal_sum_constants"] = _PerModel(model, value)
+    return value
+
+
+def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None, out=None):
     """Modal summation over the elastic modes, vectorised over the sweep.
 
     Parameters
@@ -100,50 +134,55 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         Phased transmission-error harmonics, m.
     rows : ndarray, shape (row, dof), optional
         Extra output operators (e.g. stacked element springs ``diag(k) B``).
+    out : ndarray of complex, shape (harmonic, mesh_frequency, mesh), optional
+        Where the deflections are written (C-contiguous), e.g. part of a larger buffer.
 
     Returns
     -------
     deflection : ndarray of complex, shape (mesh_frequency, harmonic, mesh)
-        ``p = V q - E``, m.
+        ``p = V q - E``, m. Laid out (harmonic, mesh_frequency, mesh) in memory (a
+        transposed view of ``out`` when given), so each harmonic's block is contiguous.
     extra : ndarray of complex, shape (mesh_frequency, harmonic, row)
-        ``rows @ q`` (empty when ``rows`` is None).
+        ``rows @ q`` (empty when ``rows`` is None), laid out like ``deflection``.
 
     Notes
     -----
     Per harmonic, modes whose modal force is below :data:`PRUNE_RTOL` of the largest are
     skipped: those are the families and parities the selection rules forbid (their modal
     force is round-off), so the sum is the same to round-off and several times cheaper.
+    The frequencies run in blocks of :data:`FREQUENCY_BLOCK`: the temporaries stay in cache
+    and are reused, and each product is written straight into its place in the output.
     """
-    keep = modal.elastic
-    q = modal.shapes[:, keep]
-    omega = modal.dataset["omega"].values[keep]
-    zeta = model.modal_damping_ratio(omega)
-    k = model.meshes.stiffness
-    phi = model.V @ q  # (mesh, mode)
-    forcing = (k * E) @ phi  # modal forces (harmonic, mode)
-    out_q = rows @ q if rows is not None else np.zeros((0, q.shape[1]))  # (row, mode)
+    phi, q, omega, zeta = _modal_constants(model, modal)
+    forcing = (model.meshes.stiffness * E) @ phi  # modal forces (harmonic, mode)
+    n_mesh = phi.shape[0]
     # Mesh deflections and extra rows from the same products: one (mode, mesh + row) operator.
-    ops = np.vstack([phi, out_q])
-    f = np.asarray(mesh_frequency_hz, dtype=float)
+    ops = phi if rows is None else np.vstack([phi, rows @ q])
     n_out = ops.shape[0]
-    out = np.empty((f.size, len(harmonics), n_out), dtype=complex)
+    f = np.asarray(mesh_frequency_hz, dtype=float)
+    n_f, n_h = f.size, len(harmonics)
+    fused = n_out == n_mesh
+    shape = (n_h, n_f, n_mesh)
+    if out is not None and (out.shape != shape or out.dtype != complex
+                            or not out.flags.c_contiguous):
+        raise ValueError(f"out must be a C-contiguous complex array of shape {shape}")
+    deflection = np.empty(shape, dtype=complex) if out is None else out
+    extra = np.empty((n_h, n_f, n_out - n_mesh), dtype=complex)
+    # Blocks of nearly equal size: a last block of one row would take BLAS's matrix-vector
+    # path, whose sums round differently from the matrix product's.
+    n_blocks = -(-n_f // FREQUENCY_BLOCK)
+    edges = [n_f * j // n_blocks for j in range(n_blocks + 1)]
+    block = max(np.diff(edges), default=0)
+    product = None if fused else np.empty((block, n_out), dtype=complex)
     for i, order in enumerate(harmonics):
         size = np.abs(forcing[i])
         live = size > PRUNE_RTOL * max(float(size.max()), 1e-300)
         n_live = int(live.sum())
-        w = 2 * np.pi * order * f[:, None]  # (mesh_frequency, 1)
         wv, zv = omega[live], zeta[live]
         # eta = P / d, d = w_v^2 - W^2 + 2 i zeta w_v W: with 1 / d = A - i B
         # (A = Re d / |d|^2, B = Im d / |d|^2) the per-mode P folds into the operator, so one
         # real product [A B] @ weights gives the (re, im) pairs of Phi eta (complex layout).
-        d_re = wv**2 - w**2  # (mesh_frequency, mode)
-        d_im = (2 * zv * wv) * w
-        g = d_re * d_re
-        g += d_im * d_im
-        np.reciprocal(g, out=g)
-        ab = np.empty((f.size, 2 * n_live))
-        np.multiply(d_re, g, out=ab[:, :n_live])
-        np.multiply(d_im, g, out=ab[:, n_live:])
+        wv2, cv = wv**2, 2 * zv * wv
         p_re, p_im = forcing[i, live].real[:, None], forcing[i, live].imag[:, None]
         op = ops[:, live].T  # (live mode, mesh + row), real
         weights = np.empty((2 * n_live, n_out, 2))  # rows (A, B); columns (re, im) pairs
@@ -151,14 +190,38 @@ def modal_solve(model: Model, modal, mesh_frequency_hz, harmonics, E, rows=None)
         weights[:n_live, :, 1] = p_im * op
         weights[n_live:, :, 0] = p_im * op
         weights[n_live:, :, 1] = -p_re * op
-        out[:, i] = (ab @ weights.reshape(2 * n_live, 2 * n_out)).view(complex)
-    n_mesh = phi.shape[0]
-    if n_out == n_mesh:  # mesh deflections alone: subtract in place (no second array)
-        out -= E
-        return out, out[..., n_mesh:]
-    deflection = out[..., :n_mesh] - E
-    extra = out[..., n_mesh:]
-    return deflection, extra
+        weights = weights.reshape(2 * n_live, 2 * n_out)
+        big_w = 2 * np.pi * order * f
+        # d = (Re d, Im d) = [[w_v^2, -1, 0], [0, 0, 2 zeta_v w_v]] @ [1, W^2, W]: one real
+        # product with a single rounding per entry (the other terms are exact: products by
+        # 1, -1 and 0), so the same bits as w_v^2 - W^2 and (2 zeta_v w_v) W, twice as fast
+        # as the broadcast ufuncs.
+        terms = np.zeros((2, n_live, 3))
+        terms[0, :, 0], terms[0, :, 1], terms[1, :, 2] = wv2, -1.0, cv
+        terms = terms.reshape(2 * n_live, 3)
+        powers = np.stack([np.ones_like(big_w), big_w**2, big_w])  # (3, mesh_frequency)
+        # Mode-major temporaries (long inner loops over the block's frequencies): d, turned
+        # in place into [A B] (2 live mode, frequency); its squares; 1 / |d|^2.
+        d, square = np.empty((2, n_live, block)), np.empty((2, n_live, block))
+        g = np.empty((n_live, block))
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            m = hi - lo
+            dm, sm, gm = d[..., :m], square[..., :m], g[:, :m]
+            np.matmul(terms, powers[:, lo:hi], out=dm.reshape(2 * n_live, m))
+            np.multiply(dm, dm, out=sm)
+            np.add(sm[0], sm[1], out=gm)
+            np.reciprocal(gm, out=gm)
+            dm *= gm
+            abm = dm.reshape(2 * n_live, m).T  # (frequency, 2 live mode), a view
+            if fused:  # mesh deflections alone: the product lands in place, E subtracted
+                dst = deflection[i, lo:lo + m]
+                np.matmul(abm, weights, out=dst.view(float))
+                dst -= E[i]
+            else:
+                np.matmul(abm, weights, out=product[:m].view(float))
+                np.subtract(product[:m, :n_mesh], E[i], out=deflection[i, lo:lo + m])
+                extra[i, lo:lo + m] = product[:m, n_mesh:]
+    return deflection.transpose(1, 0, 2), extra.transpose(1, 0, 2)
 
 
 def direct_solve(
@@ -210,6 +273,20 @@ def _note_turning_carrier(model: Model) -> dict:
             stacklevel=3,
         )
     return {"carrier_frame_terms": "omitted (zero-speed limit)"}
+
+
+def _sweep_pair(n_harmonics: int, n_frequencies: int, n_meshes: int):
+    """Buffers for a sweep's deflections and mesh forces, views of one allocation.
+
+    Returns ``out`` (harmonic, mesh_frequency, mesh), C-contiguous, for :func:`modal_solve`,
+    and the mesh-force array (mesh_frequency, harmonic, mesh) laid out like its result.
+    One block of twice the size instead of two: glibc raises its trim threshold to twice the
+    largest block it has unmapped, so a loop of sweeps reuses the heap instead of returning
+    it to the system and taking every page again as a fault (~1,000 a 2000-point sweep,
+    about 1 ms).
+    """
+    pair = np.empty((2, n_harmonics, n_frequencies, n_meshes), dtype=complex)
+    return pair[0], pair[1].transpose(1, 0, 2)
 
 
 def check_sweep_memory(model: Model, n_frequencies: int, n_harmonics: int) -> None:
@@ -283,8 +360,12 @@ def forced_response(
     rows = element_rows(model, springs)[1] if springs else None  # summed per slot
     need_modes = method == "modal" or peaks or model.gear_set.damping.model == "modal"
     modes = modes_of(model, modal) if need_modes or (f == 0).any() else None
+    mesh_force = None
     if method == "modal":
-        deflection, extra = modal_solve(model, modes, f, te.harmonics, te.amplitudes, rows)
+        # Deflections and mesh forces in one allocation (see _sweep_pair).
+        out, mesh_force = _sweep_pair(te.harmonics.size, f.size, model.V.shape[0])
+        deflection, extra = modal_solve(model, modes, f, te.harmonics, te.amplitudes, rows, out)
+        np.multiply(model.meshes.stiffness, deflection, out=mesh_force)
     else:
         rigid = modes.shapes[:, ~modes.elastic] if modes is not None else None
         c = model.damping_matrix(modes)
@@ -292,6 +373,7 @@ def forced_response(
     ds = sweep_dataset(
         model, f, te, deflection, springs, extra, method=method, stagger=stagger,
         analysis="linear time-invariant", modes=modes if peaks else None, attrs=turning,
+        mesh_force=mesh_force,
     )
     return ResponseResult(ds)
 
@@ -308,7 +390,7 @@ def _with_element_forces(ds, model, springs, extra, harmonics):
 
 
 def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, stagger, analysis,
-                  modes=None, attrs=None, variables=None):
+                  modes=None, attrs=None, variables=None, mesh_force=None):
     """The response dataset of a linear sweep: mesh and element forces, attributes, peaks.
 
     Parameters
@@ -323,13 +405,15 @@ def sweep_dataset(model: Model, f, te, deflection, springs, extra, *, method, st
         Given: resonance peaks are labelled with these modes (``peak`` dimension).
     attrs, variables : dict, optional
         Further attributes, and data variables added before the peaks are labelled.
+    mesh_force : ndarray of complex, shape (mesh_frequency, harmonic, mesh), optional
+        ``k * deflection`` where the caller has it already (computed here otherwise).
     """
     used_stagger = model.gear_set.excitation.stagger if stagger is None else float(stagger)
     ds = response_dataset(
         model,
         f,
         te.harmonics,
-        mesh_force=model.meshes.stiffness * deflection,
+        mesh_force=model.meshes.stiffness * deflection if mesh_force is None else mesh_force,
         mesh_deflection=deflection,
         static_load=dynamic_factor_load(model.gear_set, model.geometry),
         mesh_stiffness=model.meshes.stiffness,
