@@ -169,7 +169,7 @@ def _locate(pairs32t, n, basis_t, slack):
         # not read again. One scattered write of 2 gap + 1 entries a column.
         at = lobe.take(i1, axis=0)
         at += column[:, None]
-        edges = flat.take(at[:, ends])  # (width, 4): the hidden lobe's two outer samples a side
+        window = flat.take(at)  # (width, 2 gap + 1): the hidden lobe, kept
         key.reshape(-1)[at] = 0
         k2 = key.max(axis=0)
         keys[0, part], keys[1, part] = k1, k2
@@ -182,7 +182,8 @@ def _locate(pairs32t, n, basis_t, slack):
             keys[2, lo + near] = third.max(axis=0)
             # The second's neighbours; one in the hidden lobe is that lobe's end.
             close_by.append((lo + near, flat.take(before.take(i2) + near),
-                             flat.take(after.take(i2) + near), edges.take(near, axis=0)))
+                             flat.take(after.take(i2) + near),
+                             window.take(near, axis=0)[:, ends]))
     if close_by:
         _second_lobe(second, at_second, keys, n, *(np.concatenate(y) for y in
                                                      zip(*close_by, strict=True)))
