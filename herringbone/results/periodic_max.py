@@ -167,6 +167,24 @@ def _horner(c, e):
     return p, d1, d2
 
 
+def _newton_step(d1, d2):
+    """The next Newton step ``s = -p'/p'' = -d1 / (2 d2)`` on ``p'(e) = 0`` (``d1 = p'``,
+    ``d2 = p''/2``, as :func:`_horner` returns them). Not finite where ``d2 = 0`` (a
+    constant waveform, ``c_1 = c_2 = 0``, among them): the caller's tests fail there."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = np.divide(d1, d2)
+    step *= -0.5
+    return step
+
+
+def _stationary_value(p, d1, step):
+    """``p - p'^2 / (2 p'') = p + p' s / 2`` with ``s`` the next Newton step: the value at
+    the stationary point of the local quadratic (exact for a quadratic ``p``)."""
+    correction = d1 * step
+    correction *= 0.5
+    return np.add(p, correction, out=correction)
+
+
 def _polish_block(x, x32, harmonics, n, tables, sample, offset):
     """:func:`_polish` of one block of series.
 
@@ -193,16 +211,11 @@ def _polish_block(x, x32, harmonics, n, tables, sample, offset):
     c = taylor @ z.view(float).T  # (K + 1, series)
     e = _halley(c[1], c[2], c[3])
     p, d1, d2 = _horner(c, e)
-    # The next Newton step s = -p'/p'' = -d1 / (2 d2), and p - p'^2 / (2 p'') = p + d1 s / 2.
-    # Non-finite steps (a constant waveform, c_1 = c_2 = 0, among them) fail the tests.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        step = np.divide(d1, d2, out=d2 * -2.0)
+    step = _newton_step(d1, d2)
     done = np.abs(step) < STEP_TOL / top
     done &= np.abs(e) <= MODEL_RANGE / top
     done &= p * d2 < 0  # a maximum of |x|
-    step *= d1
-    step *= 0.5
-    best = np.abs(np.add(p, step, out=p))
+    best = np.abs(_stationary_value(p, d1, step))
     rest = np.flatnonzero(~done)
     if rest.size:
         best[rest] = refine_from_samples(x[rest].view(float).T, harmonics, n, sample[rest],

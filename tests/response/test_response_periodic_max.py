@@ -224,3 +224,22 @@ def test_coarse_samples_far_vertex_and_lobes_next_to_the_hidden_one():
     got = periodic_extremes(static, np.array([0, 1, 2, 3]), axis=1)
     np.testing.assert_array_equal(static, kept)
     np.testing.assert_allclose(got, _reference(kept, np.array([0, 1, 2, 3])), rtol=1e-12, atol=0)
+
+
+def test_stationary_value_of_the_refinement_is_the_quadratic_vertex():
+    """The refinement's last correction, ``p - p'^2 / (2 p'')``, at e = 0 of a quadratic
+    ``p(e) = c0 + c1 e + c2 e^2`` (p' = c1, p''/2 = c2) is its vertex value
+    ``c0 - c1^2 / (4 c2)`` exactly, and the Newton step ``-c1 / (2 c2)`` lands on it (the
+    sign and the factor of both were once wrong, an error of up to 1.5e-12 of the maximum
+    that the dense-grid tests, at 1e-9, could not see)."""
+    from herringbone.results.periodic_max import _horner, _newton_step, _stationary_value
+
+    rng = np.random.default_rng(5)
+    c0, c1 = rng.normal(size=50), rng.normal(size=50)
+    c2 = -np.abs(rng.normal(size=50)) - 0.1  # maxima
+    p, d1, d2 = _horner(np.array([c0, c1, c2]), np.zeros(50))
+    step = _newton_step(d1, d2)
+    vertex = -c1 / (2 * c2)
+    np.testing.assert_allclose(step, vertex, rtol=1e-15)
+    np.testing.assert_allclose(_stationary_value(p, d1, step),
+                               c0 + c1 * vertex + c2 * vertex**2, rtol=1e-14, atol=1e-15)
