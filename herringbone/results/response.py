@@ -15,7 +15,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 from xarray.indexes import PandasIndex
 
@@ -77,7 +76,7 @@ def _coordinates(meshes, mesh_frequency_hz, harmonics) -> tuple[dict, dict]:
         tuple(meshes.labels), tuple(meshes.kind.tolist()), tuple(meshes.planet.tolist()),
         tuple(meshes.side.tolist()), tuple(int(h) for h in harmonics))
     f = np.asarray(mesh_frequency_hz, dtype=float)
-    frequency = PandasIndex(pd.Index(f, name="mesh_frequency"), "mesh_frequency")
+    frequency = PandasIndex(f, "mesh_frequency")
     variables = frequency.create_variables(
         {"mesh_frequency": xr.Variable("mesh_frequency", f, {"units": "Hz"})})
     indexes = {"mesh_frequency": frequency, **fixed.xindexes}
@@ -86,20 +85,29 @@ def _coordinates(meshes, mesh_frequency_hz, harmonics) -> tuple[dict, dict]:
     return variables, indexes
 
 
+def _private_constructor():
+    """xarray's internal ``Dataset._construct_direct`` (present from 2024.1 to 2026.9 with the
+    same signature), or None."""
+    return getattr(xr.Dataset, "_construct_direct", None)
+
+
 def _dataset(data: dict, coords: dict, indexes: dict, attrs: dict) -> xr.Dataset:
     """``xr.Dataset(data, coords)`` from variables whose dimensions agree and prebuilt
     indexes, without xarray's re-validation and alignment (a third of a millisecond a
     sweep); the public constructor where that entry point is missing."""
-    construct = getattr(xr.Dataset, "_construct_direct", None)
-    if construct is None:  # pragma: no cover - other xarray versions
-        ds = xr.Dataset(data, coords=xr.Coordinates(coords, indexes=indexes))
-        ds.attrs.update(attrs)
-        return ds
-    dims: dict = {}
-    for var in (*coords.values(), *data.values()):
-        dims.update(var.sizes)
-    return construct({**coords, **data}, set(coords), dims=dims, attrs=attrs,
-                     indexes=indexes)
+    construct = _private_constructor()
+    if construct is not None:
+        dims: dict = {}
+        for var in (*coords.values(), *data.values()):
+            dims.update(var.sizes)
+        try:
+            return construct({**coords, **data}, set(coords), dims=dims, attrs=attrs,
+                             indexes=indexes)
+        except TypeError:  # pragma: no cover - a private signature changed: the public path
+            pass
+    ds = xr.Dataset(data, coords=xr.Coordinates(coords, indexes=indexes))
+    ds.attrs.update(attrs)
+    return ds
 
 
 def response_dataset(

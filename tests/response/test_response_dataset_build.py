@@ -52,6 +52,26 @@ def test_dataset_equals_public_construction(sondkar_model, sondkar_modes):
     assert again["mesh"].attrs == {}
 
 
+@pytest.mark.parametrize("private", ["missing", "changed"])
+def test_dataset_without_the_private_constructor(sondkar_model, sondkar_modes, monkeypatch,
+                                                 private):
+    """Another xarray (the project allows 2024.1 to 2026.x) may lack the private fast path
+    or change its signature: the public constructor then gives the same dataset."""
+    f = np.array([0.0, 350.0, 1234.5])
+    fast = forced_response(sondkar_model, f, modal=sondkar_modes, element_forces=False,
+                           peaks=False).dataset
+    import herringbone.results.response as module
+
+    def changed(*args, **kwargs):
+        raise TypeError("unexpected keyword argument 'indexes'")
+
+    monkeypatch.setattr(module, "_private_constructor",
+                        lambda: None if private == "missing" else changed)
+    slow = forced_response(sondkar_model, f, modal=sondkar_modes, element_forces=False,
+                           peaks=False).dataset
+    xr.testing.assert_identical(fast, slow)
+
+
 def test_rms_equals_modulus_formula():
     rng = np.random.default_rng(7)
     x = rng.normal(size=(40, 5, 6)) + 1j * rng.normal(size=(40, 5, 6))
