@@ -27,7 +27,7 @@ from herringbone.study.case_io import EncodedCase
 from herringbone.study.cases import Case, expand_cases
 from herringbone.study.compute import CaseTask, compute_case, printable
 from herringbone.study.schema import Study
-from herringbone.study.store import StudyStore, study_hash
+from herringbone.study.store import StudyStore, interrupts_deferred, study_hash
 from herringbone.study.worker import compute_encoded
 
 EXECUTORS = ("serial", "process", "dask")
@@ -383,13 +383,16 @@ def _store_results(results, store: StudyStore, run_id: str, progress, name: str,
                 name, total=total, completed=done, failed=0
             )
             for ds in results:
-                t_write = time.perf_counter()
-                store.write_case(ds)
-                store_s += time.perf_counter() - t_write
-                compute_s += float(ds.attrs.get("elapsed_s", 0.0))
-                compute_cpu += float(ds.attrs.get("cpu_s", 0.0))
-                computed += 1
-                failed += ds.attrs["status"] != "ok"
+                # A Ctrl-C during the write is held by write_case until the case is stored,
+                # then passed on to this block: the stored case is counted before it raises.
+                with interrupts_deferred():
+                    t_write = time.perf_counter()
+                    store.write_case(ds)
+                    store_s += time.perf_counter() - t_write
+                    compute_s += float(ds.attrs.get("elapsed_s", 0.0))
+                    compute_cpu += float(ds.attrs.get("cpu_s", 0.0))
+                    computed += 1
+                    failed += ds.attrs["status"] != "ok"
                 if bar is not None:
                     bar.update(task_id, advance=1, failed=failed)
     except KeyboardInterrupt:

@@ -70,3 +70,29 @@ def test_dask_chunk_size(cases, workers, size):
     if got < MAX_CHUNK:
         assert -(-cases // got) <= 4 * workers
         assert got == 1 or -(-cases // (got - 1)) > 4 * workers
+
+
+def test_a_case_stored_under_ctrl_c_is_counted_in_the_end_record(tmp_path, monkeypatch):
+    """Ctrl-C during a case's write: the case is stored (the interrupt is held) and the
+    run log's end record counts it (it used to say ``computed`` one less than stored)."""
+    import os
+    import signal
+
+    from herringbone.study import store as store_module
+
+    append = store_module._append_line
+
+    def append_then_interrupt(path, record):
+        append(path, record)
+        if path.name == "index.jsonl":  # the case's last write: Ctrl-C arrives here
+            os.kill(os.getpid(), signal.SIGINT)
+
+    monkeypatch.setattr(store_module, "_append_line", append_then_interrupt)
+    study = load_study(write_study(tmp_path, TWO_CASES))
+    with pytest.raises(KeyboardInterrupt):
+        run_study(study, tmp_path / "store", executor="serial")
+    store = StudyStore(tmp_path / "store")
+    end = [r for r in store.runs() if r["event"] == "end"][-1]
+    assert end["interrupted"]
+    assert len(store.stored_ids()) == 1
+    assert end["computed"] == 1

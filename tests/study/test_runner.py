@@ -162,8 +162,8 @@ def test_interrupt_keeps_every_finished_case(tmp_path):
     assert 2 <= len(stored) < 16
     end = [r for r in store.runs() if r["event"] == "end"]
     assert end and end[-1]["interrupted"]
-    # Ctrl-C may land between a case file's atomic rename and the count: stored, not counted
-    assert len(stored) - 1 <= end[-1]["computed"] <= len(stored)
+    # a case whose write the Ctrl-C interrupted is stored and counted
+    assert end[-1]["computed"] == len(stored)
     ds = open_study(store.path)  # every stored case is complete and readable
     assert set(ds["status"].values[sorted(stored)]) == {"ok"}
 
