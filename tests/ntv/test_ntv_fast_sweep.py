@@ -103,3 +103,31 @@ def test_gmres_solves_a_nonsymmetric_system():
     assert x2 is not None and its2 < its
     none, _ = _gmres(lambda v: a @ v, lambda v: v, b, np.zeros(60), 1e-12, 3)
     assert none is None
+
+
+# A coarse grid through the separated band of the spur set (130 Hz steps): at 3310 Hz the
+# reference and the fast sweep, started from the same previous point, converge to two
+# different roots of the same smoothed equations (3e-3 apart in the coefficients; both
+# slightly asymmetric between the equal planets, the BDF steady state is symmetric), and at
+# 3050 Hz the reference fails (BDF fallback) where the fast sweep converges.
+COARSE = np.linspace(3050.0, 3700.0, 6)
+
+
+@pytest.mark.xfail(strict=True, reason="coarse separated grid: nearby roots (docs/ntv.md)")
+def test_fast_sweep_equals_reference_on_a_coarse_separated_grid(spur_model):
+    _compare(ntv_system(spur_model, "II", torque=300.0), COARSE)
+
+
+def test_fast_and_reference_roots_agree_to_the_harmonic_balance_accuracy(spur_model):
+    """Where the two sweeps find different roots, they agree to the accuracy of 16
+    harmonics against BDF (0.1 %, docs/ntv.md): max mesh forces within 3e-3."""
+    system = ntv_system(spur_model, "II", torque=300.0)
+    ref, fast = hb_sweep(system, COARSE), fast_sweep(system, COARSE)
+    compared = 0
+    for i in range(COARSE.size):
+        a, b = ref.states[i], fast.states[i]
+        if a is None or b is None:
+            continue
+        assert np.abs(a.force_max - b.force_max).max() <= 3e-3 * a.force_max.max(), COARSE[i]
+        compared += a.separated.any()
+    assert compared >= 4
