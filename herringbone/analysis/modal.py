@@ -10,6 +10,8 @@ DOFs it moves.
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from herringbone.analysis.strain_energy import component_labels, strain_energy
@@ -28,6 +30,9 @@ CLUSTER_RTOL = 1e-11
 CLUSTER_ATOL_EPS = 1e4
 # Relative content below which a set of DOFs counts as still (fallback classification).
 STILL_RTOL = 1e-10
+# Given modes belong to a model if ``|K q - w^2 M q| <= MODES_RTOL |K| |q|`` for every mode
+# (round-off of the eigen solve: <= 2e-16 on the bundled examples; another gear set, 1e-6).
+MODES_RTOL = 1e-10
 
 
 def clusters(eigvals: np.ndarray, rtol: float = CLUSTER_RTOL) -> list[np.ndarray]:
@@ -91,7 +96,36 @@ def modes_of(model: Model, modal: ModalResult | None = None) -> ModalResult:
         return modal_analysis(model)
     if modal.shapes.shape[0] != model.dofs.size:
         raise ConfigError("modal", "the modal result belongs to a different model (DOF count)")
+    checked = modal.__dict__.get("_checked_for")
+    if checked is not None and checked.model() is model:
+        return modal
+    # Same DOF count is not the same model (another gear set, another stiffness): the
+    # shapes must solve this model's eigenproblem, K q = w^2 M q, to round-off.
+    q = modal.shapes
+    omega = modal.dataset["omega"].values
+    residual = np.abs(model.K @ q - (model.M @ q) * omega**2).max(axis=0)
+    scale = np.abs(model.K).sum(axis=1).max() * np.abs(q).max(axis=0)
+    if not (residual <= MODES_RTOL * scale).all():
+        raise ConfigError(
+            "modal", "the modal result belongs to a different model (its shapes do not solve "
+            f"this model's K q = w^2 M q; worst relative residual "
+            f"{float(np.max(residual / scale)):.1e})"
+        )
+    modal.__dict__["_checked_for"] = _Checked(model)
     return modal
+
+
+class _Checked:
+    """The model a modal result was checked against: a weak reference, dropped when pickled
+    or copied (checked again on use)."""
+
+    __slots__ = ("model",)
+
+    def __init__(self, model: Model):
+        self.model = weakref.ref(model)
+
+    def __reduce__(self):
+        return type(None), ()
 
 
 def modal_analysis(model: Model) -> ModalResult:

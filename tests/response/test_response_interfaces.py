@@ -1,0 +1,40 @@
+"""The response's interfaces: given modes of another model, sweeps in any order."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+from herringbone.analysis.modal import modes_of
+from herringbone.analysis.response import forced_response
+from herringbone.errors import ConfigError
+
+
+def test_modes_of_another_gear_set_with_the_same_dofs_refused(phasing_sets):
+    # 47/125 and 48/124: the same 126 DOFs, different stiffness matrices. Their modes used
+    # for the other set gave forces 6 % off, silently.
+    _, model, _ = phasing_sets["sondkar2012"]
+    _, _, other_modes = phasing_sets["sondkar2012_inphase"]
+    assert other_modes.shapes.shape[0] == model.dofs.size
+    with pytest.raises(ConfigError, match="modal.*different model"):
+        forced_response(model, [500.0, 1000.0], modal=other_modes, peaks=False)
+    with pytest.raises(ConfigError, match="modal.*different model"):
+        # direct at f = 0 deflates K with the given rigid-body modes
+        forced_response(model, [0.0], method="direct", modal=other_modes, peaks=False)
+
+
+def test_own_modes_accepted_also_pickled_and_after_another_model(phasing_sets):
+    _, model, modes = phasing_sets["sondkar2012"]
+    _, other, other_modes = phasing_sets["sondkar2012_inphase"]
+    f = [0.0, 1258.0, 8525.0]
+    ref = forced_response(model, f, modal=modes, peaks=False).dataset["force_max"].values
+    with pytest.raises(ConfigError):
+        modes_of(other, modes)  # refused for the other model ...
+    for given in (modes, pickle.loads(pickle.dumps(modes))):  # ... still this model's
+        assert modes_of(model, given) is given
+        out = forced_response(model, f, modal=given, peaks=False).dataset["force_max"].values
+        np.testing.assert_array_equal(out, ref)
+    assert modes_of(other, other_modes) is other_modes
+
