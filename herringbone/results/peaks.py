@@ -35,11 +35,14 @@ def find_peaks(ds, prominence: float) -> list[tuple[int, int]]:
     """(frequency index, mesh index) of every peak of ``force_max`` on the reference meshes.
 
     A peak needs a prominence of ``prominence`` times the curve's largest value
-    (:func:`scipy.signal.find_peaks`). Used by the LTI, gyroscopic and NTV sweeps.
+    (:func:`scipy.signal.find_peaks` along increasing mesh frequency, whatever the sweep's
+    order; indices are the sweep's own). Used by the LTI, gyroscopic and NTV sweeps.
     """
     import scipy.signal
 
-    force = ds["force_max"].values
+    # The curves in order of mesh frequency (a sweep may be given in any order).
+    order = np.argsort(ds["mesh_frequency"].values, kind="stable")
+    force = ds["force_max"].values[order]
     out = []
     for j in reference_meshes(ds):
         curve = force[:, j]
@@ -47,7 +50,7 @@ def find_peaks(ds, prominence: float) -> list[tuple[int, int]]:
         if top <= 0 or curve.size < 3:
             continue
         idx, _ = scipy.signal.find_peaks(curve, prominence=prominence * top)
-        out += [(int(i), int(j)) for i in idx]
+        out += [(int(order[i]), int(j)) for i in idx]
     return out
 
 

@@ -38,3 +38,19 @@ def test_own_modes_accepted_also_pickled_and_after_another_model(phasing_sets):
         np.testing.assert_array_equal(out, ref)
     assert modes_of(other, other_modes) is other_modes
 
+
+def test_unsorted_sweep_has_the_sorted_sweeps_peaks(phasing_sets):
+    # find_peaks ran along the given order: a shuffled sweep had ~10x as many "peaks".
+    _, model, modes = phasing_sets["sondkar2012"]
+    f = np.linspace(0.0, 10000.0, 201)
+    perm = np.random.default_rng(3).permutation(f.size)
+    ds = forced_response(model, f, modal=modes, element_forces=False).dataset
+    shuffled = forced_response(model, f[perm], modal=modes, element_forces=False).dataset
+    np.testing.assert_array_equal(shuffled["force_max"].values, ds["force_max"].values[perm])
+    assert ds.sizes["peak"] > 0
+
+    def peaks(d):
+        return sorted(zip(d["peak_mesh_frequency_hz"].values.tolist(),
+                          d["peak_mesh"].values.tolist(), strict=True))
+
+    assert peaks(shuffled) == peaks(ds)
