@@ -8,7 +8,8 @@ The eigen solve (``modal_analysis``) is timed separately and passed in, so the m
 is timed "after the eigen solve". Reported: best and median of ``--repeat`` runs for the
 modal sweep (a) mesh forces only (force max/RMS, dynamic factor, DTE), (b) plus
 planet-bearing and support forces, (c) plus peak finding and attribution; and the direct
-solve for (a). Target (issue 3): (a) under 50 ms, at least 20 times faster than direct.
+solve for (a). Targets: (a) under 50 ms, at least 20 times faster than direct (issue 3);
+2000 points in 10 ms, at least 150 times the direct solve (issue 15).
 
 BLAS runs single-threaded unless ``OPENBLAS_NUM_THREADS`` is set: on two cores the thread
 hand-off costs more than it gains on these small products and 126 x 126 solves (measured two
@@ -84,6 +85,10 @@ def main(argv=None) -> int:
                      ("modal, + element forces and peaks", c), ("direct, mesh forces only", d)):
         print(f"{label:<36} {t[0] * 1e3:>10.1f} {t[1] * 1e3:>8.1f} {t[2] * 1e3:>9.1f}")
     print(f"speed-up direct / modal (best wall): {d[0] / a[0]:8.1f} x")
+    # The direct solve is timed --direct-repeat times (once by default) against the best of
+    # --repeat modal runs: on a loaded machine the wall ratio grows with the load (one slow
+    # direct run); the CPU ratio much less.
+    print(f"speed-up direct / modal (best CPU):  {d[2] / a[2]:8.1f} x")
     print(f"max |modal - direct| / max |direct|: {rel:.2e}")
     return 0
 
