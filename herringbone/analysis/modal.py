@@ -111,18 +111,19 @@ def modes_of(model: Model, modal: ModalResult | None = None) -> ModalResult:
             f"this model's K q = w^2 M q; worst relative residual "
             f"{float(np.max(residual / scale)):.1e})"
         )
-    modal.__dict__["_checked_for"] = _Checked(model)
+    modal.__dict__["_checked_for"] = PerModel(model)
     return modal
 
 
-class _Checked:
-    """The model a modal result was checked against: a weak reference, dropped when pickled
-    or copied (checked again on use)."""
+class PerModel:
+    """Something derived from one model, kept on a modal result: a weak reference to the model
+    (so another model never reads it) and ``value``; dropped when the result is pickled or
+    copied (rebuilt on use)."""
 
-    __slots__ = ("model",)
+    __slots__ = ("model", "value")
 
-    def __init__(self, model: Model):
-        self.model = weakref.ref(model)
+    def __init__(self, model: Model, value=None):
+        self.model, self.value = weakref.ref(model), value
 
     def __reduce__(self):
         return type(None), ()

@@ -22,13 +22,12 @@ are left out of the modal sum.
 from __future__ import annotations
 
 import warnings
-import weakref
 
 import numpy as np
 
 from herringbone.analysis.excitation import transmission_error
 from herringbone.analysis.frf import dof_dynamic_stiffness
-from herringbone.analysis.modal import modes_of
+from herringbone.analysis.modal import PerModel, modes_of
 from herringbone.errors import ArrangementNote, ConfigError
 from herringbone.geometry import sun_ring_phase
 from herringbone.model.assembly import Model
@@ -92,19 +91,6 @@ def _check_frequencies(mesh_frequency_hz) -> np.ndarray:
     return f
 
 
-class _PerModel:
-    """Constants derived from one model, held on a result: a weak reference to the model (so
-    another model never reads them) and dropped when pickled or copied (rebuilt on use)."""
-
-    __slots__ = ("model", "value")
-
-    def __init__(self, model: Model, value):
-        self.model, self.value = weakref.ref(model), value
-
-    def __reduce__(self):
-        return type(None), ()
-
-
 def _modal_constants(model: Model, modal):
     """``(phi, q, omega, zeta)`` of the elastic modes, cached on ``modal`` for ``model``.
 
@@ -119,7 +105,7 @@ def _modal_constants(model: Model, modal):
     q = modal.shapes[:, keep]
     omega = modal.dataset["omega"].values[keep]
     value = (model.V @ q, q, omega, model.modal_damping_ratio(omega))
-    modal.__dict__["_modal_sum_constants"] = _PerModel(model, value)
+    modal.__dict__["_modal_sum_constants"] = PerModel(model, value)
     return value
 
 
