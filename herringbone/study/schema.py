@@ -34,7 +34,7 @@ import pydantic
 from pydantic import BaseModel, Field, model_validator
 
 from herringbone.config.io import EXAMPLE_PREFIX, validation_error
-from herringbone.config.schema import GearSet
+from herringbone.config.schema import Count, GearSet
 from herringbone.errors import ConfigError
 from herringbone.limits import MAX_STUDY_CASES
 from herringbone.study.specs import (  # noqa: F401  (re-exported: the study definition's tables)
@@ -136,9 +136,9 @@ class Study(_Strict):
     name: Name
     description: str = ""
     base: str
-    seed: int = 0
+    seed: Count = 0  # strict: `true` or "10" is refused, not read as 1 or 10
     # random draws per grid point
-    samples: int | None = Field(default=None, ge=1, le=MAX_STUDY_CASES)
+    samples: Count | None = Field(default=None, ge=1, le=MAX_STUDY_CASES)
     parameters: list[Parameter] = Field(min_length=1)
     analyses: Analyses = Analyses()
     metrics: list[MetricSpec] = Field(min_length=1)

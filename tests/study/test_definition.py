@@ -117,3 +117,12 @@ def test_bundled_example_study():
     cases = expand_cases(load_study("example:stagger_phasing"))
     assert len(cases) == 9
     assert {c.coords["phasing"] for c in cases} == {"SP", "IP", "CP"}
+
+
+@pytest.mark.parametrize("field, value", [("samples", True), ("samples", "10"),
+                                          ("seed", True), ("seed", 2.0)])
+def test_sample_count_and_seed_are_integers_not_booleans_or_strings(field, value):
+    params = [{"path": "sun.mass", "distribution": "uniform", "low": 2.0, "high": 3.0}]
+    extra = {"samples": 4, field: value}
+    with pytest.raises(ConfigError, match=field):
+        study(params, **extra)
