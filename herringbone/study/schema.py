@@ -136,7 +136,7 @@ class Study(_Strict):
     name: Name
     description: str = ""
     base: str
-    seed: Count = 0  # strict: `true` or "10" is refused, not read as 1 or 10
+    seed: Count = Field(default=0, ge=0)  # strict: `true` or "10" refused, not 1 or 10
     # random draws per grid point
     samples: Count | None = Field(default=None, ge=1, le=MAX_STUDY_CASES)
     parameters: list[Parameter] = Field(min_length=1)

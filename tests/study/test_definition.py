@@ -120,8 +120,8 @@ def test_bundled_example_study():
 
 
 @pytest.mark.parametrize("field, value", [("samples", True), ("samples", "10"),
-                                          ("seed", True), ("seed", 2.0)])
-def test_sample_count_and_seed_are_integers_not_booleans_or_strings(field, value):
+                                          ("seed", True), ("seed", 2.0), ("seed", -1)])
+def test_sample_count_and_seed_are_integers_not_booleans_strings_or_negative(field, value):
     params = [{"path": "sun.mass", "distribution": "uniform", "low": 2.0, "high": 3.0}]
     extra = {"samples": 4, field: value}
     with pytest.raises(ConfigError, match=field):
