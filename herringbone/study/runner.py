@@ -52,10 +52,13 @@ class RunSummary:
     store_s: float = 0.0
     compute_cpu_s: float = 0.0
     driver_cpu_s: float = 0.0
+    store_phase_s: float = 0.0  # the log's ``elapsed_s``: without the lock and store repair
 
     @property
     def cases_per_s(self) -> float:
-        return self.computed / self.elapsed_s if self.elapsed_s > 0 else 0.0
+        """As the run log's ``cases_per_s`` (over its ``elapsed_s``, since submission)."""
+        wall = self.store_phase_s or self.elapsed_s
+        return self.computed / wall if wall > 0 else 0.0
 
     def line(self) -> str:
         rest = self.total - self.already_stored - self.computed
@@ -71,8 +74,9 @@ class RunSummary:
         time of the cases (in their workers) and of the driver (this process: storing,
         and the scheduler of an in-process Dask cluster)."""
         n = max(self.computed, 1)
+        wall = self.store_phase_s or self.elapsed_s
         return (
-            f"run cost: {self.cases_per_s:.2f} cases/s, {1e3 * self.elapsed_s / n:.1f} ms "
+            f"run cost: {self.cases_per_s:.2f} cases/s, {1e3 * wall / n:.1f} ms "
             f"wall per case (compute {1e3 * self.compute_s / n:.1f} ms per case, summed over "
             f"workers; store {1e3 * self.store_s / n:.1f} ms per case; CPU: case "
             f"{1e3 * self.compute_cpu_s / n:.1f} ms, driver {1e3 * self.driver_cpu_s / n:.1f} "
@@ -359,7 +363,7 @@ def _run(store: StudyStore, study: Study, cases: list[Case], base: dict, executo
                                   len(done))
     return RunSummary(store.path, len(cases), len(done), cost["computed"], cost["failed"],
                       time.perf_counter() - t0, run_id, cost["compute_s"], cost["store_s"],
-                      cost["compute_cpu_s"], cost["driver_cpu_s"])
+                      cost["compute_cpu_s"], cost["driver_cpu_s"], cost["elapsed_s"])
 
 
 def _store_results(results, store: StudyStore, run_id: str, progress, name: str, total: int,
@@ -424,4 +428,5 @@ def _store_results(results, store: StudyStore, run_id: str, progress, name: str,
             }
         )
     return {"computed": computed, "failed": failed, "compute_s": compute_s,
-            "store_s": store_s, "compute_cpu_s": compute_cpu, "driver_cpu_s": driver_cpu}
+            "elapsed_s": elapsed, "store_s": store_s, "compute_cpu_s": compute_cpu,
+            "driver_cpu_s": driver_cpu}

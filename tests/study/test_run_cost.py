@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import pytest
 from _study_defs import TINY, write_study
 
@@ -96,3 +98,21 @@ def test_a_case_stored_under_ctrl_c_is_counted_in_the_end_record(tmp_path, monke
     assert end["interrupted"]
     assert len(store.stored_ids()) == 1
     assert end["computed"] == 1
+
+
+def test_printed_cases_per_second_is_the_logged_one(tmp_path, monkeypatch):
+    """The summary's cases/s (printed) is the run log's, also when the lock and the store's
+    repair before submission take time (a resume verifies every stored case's checksum)."""
+    repair = StudyStore.repair
+
+    def slow_repair(self):
+        time.sleep(0.3)
+        return repair(self)
+
+    monkeypatch.setattr(StudyStore, "repair", slow_repair)
+    study = load_study(write_study(tmp_path, TWO_CASES))
+    summary = run_study(study, tmp_path / "store", executor="serial")
+    end = [r for r in StudyStore(summary.store).runs() if r["event"] == "end"][-1]
+    assert summary.cases_per_s == pytest.approx(end["cases_per_s"], rel=1e-5, abs=2e-6)
+    assert f"{end['cases_per_s']:.2f} cases/s" in summary.cost_line()
+    assert summary.elapsed_s >= end["elapsed_s"] + 0.3  # the summary line's wall: all of it
