@@ -65,6 +65,7 @@ BEND_ORDER = 3  # p''/2 exact in c_2 .. c_4
 STEP_TOL = 2e-6  # l_max |next Newton step| accepted (the stationary value's error: below)
 POLISH_SERIES = 1 << 15  # series per refinement block (a whole block of _extremes)
 BLOCK_CHUNKS = 3  # locate chunks of series per block of the whole computation
+SAFE_EXPONENT = 40  # series with max |Re, Im| beyond 2^+-40 are scaled first (_normalize)
 
 
 @lru_cache(maxsize=8)
@@ -278,6 +279,25 @@ def _static_shift(x, harmonics):
     return np.where(fixed, np.abs(mean) - swing, 0.0)
 
 
+def _normalize(x):
+    """Scale, in place, each series far outside float32's range to ``max |Re, Im|`` in [1/2, 1).
+
+    ``x`` (series, harmonic) complex. The locate pass samples in single precision: a series
+    above ~1e38 would overflow there and one below ~1e-38 lose its bits (either then refines
+    the wrong lobe, silently low), and ``p p''`` of the refinement overflows in double beyond
+    ~1e150. Powers of two are exact. Returns the (series,) exponents to scale the maxima back
+    by (:func:`numpy.ldexp`), or None where every series lies within ``2^+-SAFE_EXPONENT``.
+    """
+    big = np.abs(x.view(float)).max(axis=1, initial=0.0)
+    far = (big > 2.0**SAFE_EXPONENT) | ((big < 2.0**-SAFE_EXPONENT) & (big > 0))
+    far &= np.isfinite(big)
+    if not far.any():
+        return None
+    exponent = np.where(far, np.frexp(big)[1], 0)
+    x *= np.ldexp(1.0, -exponent)[:, None]
+    return exponent
+
+
 def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int = -2):
     """Max of ``|Re sum_l X_l exp(i l tau)|`` over one period.
 
@@ -323,6 +343,7 @@ def _extremes(space, count, harmonics, n, tables):
     """:func:`periodic_extremes` of ``space[:count]`` (series, harmonic) complex (changed):
     (series,). The rows after ``count`` are room for the competing lobes' copies."""
     x = space[:count]
+    exponent = _normalize(x)
     shift = _static_shift(x, harmonics)
     space32 = np.empty(space.shape, np.complex64)
     x32 = space32[:count]
@@ -357,4 +378,6 @@ def _extremes(space, count, harmonics, n, tables):
                                       [index[0, more], index[1, more]])
     if shift is not None:
         best += shift
+    if exponent is not None:
+        best = np.ldexp(best, exponent)
     return best
