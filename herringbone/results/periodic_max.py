@@ -25,7 +25,8 @@ harmonic) complex blocks:
    far; a static part that keeps the waveform's sign is taken out first
    (:func:`_static_shift`).
 
-A series whose refinement leaves doubt (next step not tiny, outside the model's range, not a
+Series beyond ``2^+-SAFE_EXPONENT`` (float32's range, in the locate pass) are scaled by a
+power of two first (:func:`_extremes`). A series whose refinement leaves doubt (next step not tiny, outside the model's range, not a
 maximum of ``|x|``) is refined by Newton steps on the waveform itself from the sample
 (:func:`herringbone.results.periodic_newton.refine_from_samples`), and never falls below its
 sample. Not seen: a second maximum hidden within a quarter wave of the top harmonic from a
@@ -65,7 +66,7 @@ BEND_ORDER = 3  # p''/2 exact in c_2 .. c_4
 STEP_TOL = 2e-6  # l_max |next Newton step| accepted (the stationary value's error: below)
 POLISH_SERIES = 1 << 15  # series per refinement block (a whole block of _extremes)
 BLOCK_CHUNKS = 3  # locate chunks of series per block of the whole computation
-SAFE_EXPONENT = 40  # series with max |Re, Im| beyond 2^+-40 are scaled first (_normalize)
+SAFE_EXPONENT = 100  # series beyond 2^+-100 are scaled by a power of two (_extremes)
 
 
 @lru_cache(maxsize=8)
@@ -279,23 +280,28 @@ def _static_shift(x, harmonics):
     return np.where(fixed, np.abs(mean) - swing, 0.0)
 
 
-def _normalize(x):
-    """Scale, in place, each series far outside float32's range to ``max |Re, Im|`` in [1/2, 1).
-
-    ``x`` (series, harmonic) complex. The locate pass samples in single precision: a series
-    above ~1e38 would overflow there and one below ~1e-38 lose its bits (either then refines
-    the wrong lobe, silently low), and ``p p''`` of the refinement overflows in double beyond
-    ~1e150. Powers of two are exact. Returns the (series,) exponents to scale the maxima back
-    by (:func:`numpy.ldexp`), or None where every series lies within ``2^+-SAFE_EXPONENT``.
-    """
+def _power_of_two(x):
+    """Scale, in place, each series of ``x`` (series, harmonic) complex to ``max |Re, Im|`` in
+    [1/2, 1) by a power of two (exact); returns the (series,) exponents to scale its maxima
+    back by (:func:`numpy.ldexp`). Zero and non-finite series are left alone (exponent 0)."""
     big = np.abs(x.view(float)).max(axis=1, initial=0.0)
-    far = (big > 2.0**SAFE_EXPONENT) | ((big < 2.0**-SAFE_EXPONENT) & (big > 0))
-    far &= np.isfinite(big)
-    if not far.any():
-        return None
-    exponent = np.where(far, np.frexp(big)[1], 0)
+    exponent = np.where(np.isfinite(big), np.frexp(big)[1], 0)
     x *= np.ldexp(1.0, -exponent)[:, None]
     return exponent
+
+
+def _normalize(x):
+    """:func:`_power_of_two` of ``x`` where some part of it lies above ``2^SAFE_EXPONENT``.
+
+    The locate pass samples in single precision: a series above ~1e38 overflows there (and
+    ``p p''`` of the refinement in double beyond ~1e150), and then refines the wrong lobe,
+    silently low. Two whole-array reductions decide; returns the exponents, or None.
+    """
+    v = x.view(float)
+    limit = 2.0**SAFE_EXPONENT
+    if v.size == 0 or (v.max() <= limit and -v.min() <= limit):
+        return None
+    return _power_of_two(x)
 
 
 def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int = -2):
@@ -339,11 +345,14 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     return best
 
 
-def _extremes(space, count, harmonics, n, tables):
+def _extremes(space, count, harmonics, n, tables, scaled=False):
     """:func:`periodic_extremes` of ``space[:count]`` (series, harmonic) complex (changed):
-    (series,). The rows after ``count`` are room for the competing lobes' copies."""
+    (series,). The rows after ``count`` are room for the competing lobes' copies. Series far
+    above float32's range are scaled first (:func:`_normalize`); those whose maximum comes
+    out below ``2^-SAFE_EXPONENT`` (their float32 samples losing bits, or zero) are done
+    again scaled (``scaled``: already, no second check)."""
     x = space[:count]
-    exponent = _normalize(x)
+    exponent = None if scaled else _normalize(x)
     shift = _static_shift(x, harmonics)
     space32 = np.empty(space.shape, np.complex64)
     x32 = space32[:count]
@@ -376,6 +385,14 @@ def _extremes(space, count, harmonics, n, tables):
             best[more] = _other_lobes(x[more], harmonics, n, tables, best[more],
                                       curvature[more] + _round_off(n) * value[0, more],
                                       [index[0, more], index[1, more]])
+    if not scaled:
+        low = np.flatnonzero(best < 2.0**-SAFE_EXPONENT)
+        low = low[np.any(x[low] != 0, axis=1)]
+        if low.size:
+            again = np.empty((low.size + low.size // 4 + 1, harmonics.size), complex)
+            again[:low.size] = x[low]
+            power = _power_of_two(again[:low.size])
+            best[low] = np.ldexp(_extremes(again, low.size, harmonics, n, tables, True), power)
     if shift is not None:
         best += shift
     if exponent is not None:
