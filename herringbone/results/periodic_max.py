@@ -26,8 +26,9 @@ harmonic) complex blocks:
    (:func:`_static_shift`).
 
 Series beyond ``2^+-SAFE_EXPONENT`` (float32's range, in the locate pass) are scaled by a
-power of two first (:func:`_extremes`). A series whose refinement leaves doubt (next step not tiny, outside the model's range, not a
-maximum of ``|x|``) is refined by Newton steps on the waveform itself from the sample
+power of two first (:func:`_extremes`). A series whose refinement leaves doubt (next step
+not tiny, outside the model's range, not a maximum of ``|x|``) is refined by Newton steps on
+the waveform itself from the sample
 (:func:`herringbone.results.periodic_newton.refine_from_samples`), and never falls below its
 sample. Not seen: a second maximum hidden within a quarter wave of the top harmonic from a
 refined lobe's top sample, unless its own top sample is the hidden lobe's end.
