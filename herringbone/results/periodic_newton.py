@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from herringbone.results.periodic_locate import SAMPLES_PER_HARMONIC
+
 STEP_TOL = 1e-4  # l_max |Newton step| below which the stationary value is exact to ~1e-12
 NEWTON_STEPS = 80  # at most
+DENSE = 16  # points per sample spacing of the window search (_window_search)
 
 
 def _waves(re_x: np.ndarray, im_x: np.ndarray, harmonics: np.ndarray, tau: np.ndarray,
@@ -39,7 +42,8 @@ def _waves(re_x: np.ndarray, im_x: np.ndarray, harmonics: np.ndarray, tau: np.nd
 
 
 def _newton(re_x, im_x, harmonics, t0, h):
-    """Refine ``t0`` (series,) to the nearby maximum of ``|x|`` (within ``h``); returns ``|x|``.
+    """Refine ``t0`` (series,) to the nearby maximum of ``|x|`` (within ``h``, a scalar or
+    (series,)); returns ``|x|``.
 
     Newton steps on ``x' = 0``, clipped to ``t0 +- h``, each series until it moves less than
     ``1e-9 / l_max`` (a few steps; a degenerate top with ``x'' = 0``, e.g. ``9 cos t - cos 3t``
@@ -61,6 +65,30 @@ def _newton(re_x, im_x, harmonics, t0, h):
     return np.abs(_waves(re_x, im_x, harmonics, t, derivatives=False))
 
 
+def _window_search(re_x, im_x, harmonics, t0, h):
+    """``max |x|`` over the lobe window ``t0 +- (gap + 1) h`` (gap: a quarter wave of the top
+    harmonic, the part of the samples hidden around a top), (series,).
+
+    :data:`DENSE` points a spacing in double precision, then Newton steps from the largest,
+    clipped to one of those spacings. A flat or double-humped top (``x''`` near 0, e.g. ``cos
+    t + a cos 3t`` with ``a`` near ``-1/9``) can hold a higher hump between the samples beside
+    the one refined, which Newton steps from the sample miss. Every value returned is
+    ``|x|`` somewhere, so never above the true maximum.
+    """
+    reach = SAMPLES_PER_HARMONIC // 4 + 1
+    step = h / DENSE
+    offsets = step * np.arange(-reach * DENSE, reach * DENSE + 1)
+    count = t0.size
+    tau = (t0[:, None] + offsets).ravel()  # (series * point,)
+    wave = np.abs(_waves(np.repeat(re_x, offsets.size, axis=1),
+                         np.repeat(im_x, offsets.size, axis=1), harmonics, tau,
+                         derivatives=False)).reshape(count, offsets.size)
+    top = np.argmax(wave, axis=1)
+    start = t0 + offsets[top]
+    return np.maximum(wave[np.arange(count), top],
+                      _newton(re_x, im_x, harmonics, start, np.full(count, step)))
+
+
 def refine_from_samples(pairs, harmonics, n, sample, offset):
     """``max |x|`` near sample ``sample`` of ``n`` a period (series,), in double precision.
 
@@ -68,7 +96,8 @@ def refine_from_samples(pairs, harmonics, n, sample, offset):
     ``t0 + offset h``, then at ``t`` with next step ``s = -x'/x''`` the stationary value
     ``x - x'^2 / (2 x'')`` where ``l_max |s| < STEP_TOL``; the other series get Newton steps
     from the sample until converged (:func:`_newton`), clipped to one spacing. Never below
-    the (double precision) sample value.
+    the (double precision) sample value, nor the lobe window's densely sampled maximum
+    (:func:`_window_search`).
     """
     re_x, im_x = np.ascontiguousarray(pairs[0::2]), np.ascontiguousarray(pairs[1::2])
     h = 2 * np.pi / n
@@ -87,4 +116,5 @@ def refine_from_samples(pairs, harmonics, n, sample, offset):
     rest = np.flatnonzero(~done)
     if rest.size:
         best[rest] = _newton(re_x[:, rest], im_x[:, rest], harmonics, t0[rest], h)
-    return np.maximum(best, np.abs(_waves(re_x, im_x, harmonics, t0, derivatives=False)))
+    best = np.maximum(best, np.abs(_waves(re_x, im_x, harmonics, t0, derivatives=False)))
+    return np.maximum(best, _window_search(re_x, im_x, harmonics, t0, h))

@@ -92,3 +92,14 @@ def test_pure_harmonics_and_lobes_differing_by_1e_minus_9():
     twin = np.stack([0.5e-9 * np.exp(-1j * phi), np.exp(-2j * phi)], axis=1)
     _check(twin, [1, 2])
     assert np.all(periodic_extremes(twin, np.array([1, 2]), axis=1) >= 1 + 0.5e-9 - 1e-15)
+
+
+def test_double_humped_tops_that_take_the_fallback():
+    """``cos u + a cos 3u + b sin 3u`` with ``a`` near ``-1/9``: a flat top with two humps
+    ``~1e-4`` apart in height and a dip between, where the polish leaves doubt. Newton steps
+    from the top sample found neither hump (3e-4 low): the fallback now also searches the
+    lobe's window densely."""
+    harmonics = [1, 3]
+    x = np.array([[0.60452666 + 0.79658491j, 0.10832018 - 0.04288964j],
+                  [-0.96422663 - 0.26507926j, 0.0808167 + 0.08397582j]])
+    _check(x, harmonics)
