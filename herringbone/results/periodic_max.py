@@ -31,7 +31,8 @@ not tiny, outside the model's range, not a maximum of ``|x|``) is refined by New
 the waveform itself from the sample
 (:func:`herringbone.results.periodic_newton.refine_from_samples`), and never falls below its
 sample. Not seen: a second maximum hidden within a quarter wave of the top harmonic from a
-refined lobe's top sample, unless its own top sample is the hidden lobe's end.
+refined lobe's top sample, unless its own top sample is the hidden lobe's end or, lobe after
+lobe, the flank of one (:func:`_peak_or_hidden_end`).
 """
 
 from __future__ import annotations
@@ -250,12 +251,33 @@ def _other_lobes(x, harmonics, n, tables, best, slack, refined):
         if can.size == 0:
             break
         live, top = live[can], top[can]
-        y = wave[live[:, None], (top[:, None] + np.arange(-1, 2)) % n]
-        peak = np.flatnonzero((y[:, 1] >= y[:, 0]) & (y[:, 1] >= y[:, 2]))  # not a flank
+        centre = _peak_or_hidden_end(wave, hidden, live, top)
+        peak = np.flatnonzero(centre >= 0)  # not a flank
+        y = wave[live[peak, None], (centre[peak, None] + np.arange(-1, 2)) % n]
         best[live[peak]] = np.maximum(best[live[peak]], _polish(
-            x[live[peak]], harmonics, n, tables, top[peak], _vertex(*y[peak].T)))
+            x[live[peak]], harmonics, n, tables, centre[peak], _vertex(*y.T)))
         refined = [top]
     return best
+
+
+def _peak_or_hidden_end(wave, hidden, live, top):
+    """The sample to refine for the largest sample ``top`` (live,) outside the hidden lobes.
+
+    ``top`` where it is a local maximum of the samples ``wave`` (series, time); where it is
+    the flank of a neighbour that is hidden (the end of a lobe refined before) and itself a
+    local maximum, that neighbour (a separate hump just inside the window: next to a twin
+    lobe, where ``|x|`` repeats each half period, the competing-lobe pass sees only the
+    twin); -1 for a plain flank.
+    """
+    n = wave.shape[1]
+    y = wave[live[:, None], (top[:, None] + np.arange(-2, 3)) % n]
+    centre = np.where((y[:, 2] >= y[:, 1]) & (y[:, 2] >= y[:, 3]), top, -1)
+    for side in (-1, 1):
+        end = (top + side) % n
+        up = ((centre < 0) & (y[:, 2 + side] > y[:, 2]) & (y[:, 2 + side] >= y[:, 2 + 2 * side])
+              & hidden[live, end])
+        centre[up] = end[up]
+    return centre
 
 
 def _static_shift(x, harmonics):

@@ -103,3 +103,22 @@ def test_double_humped_tops_that_take_the_fallback():
     x = np.array([[0.60452666 + 0.79658491j, 0.10832018 - 0.04288964j],
                   [-0.96422663 - 0.26507926j, 0.0808167 + 0.08397582j]])
     _check(x, harmonics)
+
+
+def test_a_hump_inside_the_window_next_to_a_twin_lobe():
+    """All-odd or all-even harmonics: ``|x|`` repeats each half period, so the competing lobe
+    is the top's twin, and a second hump at the end of the top's hidden window was never
+    refined (1.8e-5 and 1e-4 low, the polish not in doubt). The tops are made flat: the
+    highest harmonics cancel the curvature of the lowest, at random phases."""
+    x = np.array([[-0.95717274 + 0.28951742j, 0.08184678 - 0.09922787j]])
+    _check(x, [1, 3])
+    rng = np.random.default_rng(5)
+    for harmonics in ([1, 3], [1, 3, 5], [2, 6]):
+        phi = rng.uniform(0, 2 * np.pi, 300)
+        series = np.zeros((300, len(harmonics)), complex)
+        series[:, 0] = np.exp(-1j * harmonics[0] * phi)
+        for j, order in enumerate(harmonics[1:], start=1):
+            a = -(harmonics[0] / order) ** 2 / (len(harmonics) - 1) * rng.uniform(0.7, 1.4, 300)
+            skew = 1j * rng.uniform(-0.05, 0.05, 300) * np.abs(a)
+            series[:, j] = (a + skew) * np.exp(-1j * order * phi)
+        _check(series, harmonics)
