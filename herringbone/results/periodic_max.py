@@ -25,11 +25,14 @@ harmonic) complex blocks:
    far; a static part that keeps the waveform's sign is taken out first
    (:func:`_static_shift`).
 
-A series whose refinement leaves doubt (next step not tiny, outside the model's range, not a
-maximum of ``|x|``) is refined by Newton steps on the waveform itself from the sample
+Series beyond ``2^+-SAFE_EXPONENT`` (float32's range, in the locate pass) are scaled by a
+power of two first (:func:`_extremes`). A series whose refinement leaves doubt (next step
+not tiny, outside the model's range, not a maximum of ``|x|``) is refined by Newton steps on
+the waveform itself from the sample
 (:func:`herringbone.results.periodic_newton.refine_from_samples`), and never falls below its
 sample. Not seen: a second maximum hidden within a quarter wave of the top harmonic from a
-refined lobe's top sample, unless its own top sample is the hidden lobe's end.
+refined lobe's top sample, unless its own top sample is the hidden lobe's end or, lobe after
+lobe, the flank of one (:func:`_peak_or_hidden_end`).
 """
 
 from __future__ import annotations
@@ -65,6 +68,7 @@ BEND_ORDER = 3  # p''/2 exact in c_2 .. c_4
 STEP_TOL = 2e-6  # l_max |next Newton step| accepted (the stationary value's error: below)
 POLISH_SERIES = 1 << 15  # series per refinement block (a whole block of _extremes)
 BLOCK_CHUNKS = 3  # locate chunks of series per block of the whole computation
+SAFE_EXPONENT = 100  # series beyond 2^+-100 are scaled by a power of two (_extremes)
 
 
 @lru_cache(maxsize=8)
@@ -247,12 +251,33 @@ def _other_lobes(x, harmonics, n, tables, best, slack, refined):
         if can.size == 0:
             break
         live, top = live[can], top[can]
-        y = wave[live[:, None], (top[:, None] + np.arange(-1, 2)) % n]
-        peak = np.flatnonzero((y[:, 1] >= y[:, 0]) & (y[:, 1] >= y[:, 2]))  # not a flank
+        centre = _peak_or_hidden_end(wave, hidden, live, top)
+        peak = np.flatnonzero(centre >= 0)  # not a flank
+        y = wave[live[peak, None], (centre[peak, None] + np.arange(-1, 2)) % n]
         best[live[peak]] = np.maximum(best[live[peak]], _polish(
-            x[live[peak]], harmonics, n, tables, top[peak], _vertex(*y[peak].T)))
+            x[live[peak]], harmonics, n, tables, centre[peak], _vertex(*y.T)))
         refined = [top]
     return best
+
+
+def _peak_or_hidden_end(wave, hidden, live, top):
+    """The sample to refine for the largest sample ``top`` (live,) outside the hidden lobes.
+
+    ``top`` where it is a local maximum of the samples ``wave`` (series, time); where it is
+    the flank of a neighbour that is hidden (the end of a lobe refined before) and itself a
+    local maximum, that neighbour (a separate hump just inside the window: next to a twin
+    lobe, where ``|x|`` repeats each half period, the competing-lobe pass sees only the
+    twin); -1 for a plain flank.
+    """
+    n = wave.shape[1]
+    y = wave[live[:, None], (top[:, None] + np.arange(-2, 3)) % n]
+    centre = np.where((y[:, 2] >= y[:, 1]) & (y[:, 2] >= y[:, 3]), top, -1)
+    for side in (-1, 1):
+        end = (top + side) % n
+        up = ((centre < 0) & (y[:, 2 + side] > y[:, 2]) & (y[:, 2 + side] >= y[:, 2 + 2 * side])
+              & hidden[live, end])
+        centre[up] = end[up]
+    return centre
 
 
 def _static_shift(x, harmonics):
@@ -276,6 +301,30 @@ def _static_shift(x, harmonics):
     x[:, j] = np.where(fixed, swing, mean)
     x[:, live] *= np.where(fixed & (mean < 0), -1.0, 1.0)[:, None]
     return np.where(fixed, np.abs(mean) - swing, 0.0)
+
+
+def _power_of_two(x):
+    """Scale, in place, each series of ``x`` (series, harmonic) complex to ``max |Re, Im|`` in
+    [1/2, 1) by a power of two (exact); returns the (series,) exponents to scale its maxima
+    back by (:func:`numpy.ldexp`). Zero and non-finite series are left alone (exponent 0)."""
+    big = np.abs(x.view(float)).max(axis=1, initial=0.0)
+    exponent = np.where(np.isfinite(big), np.frexp(big)[1], 0)
+    x *= np.ldexp(1.0, -exponent)[:, None]
+    return exponent
+
+
+def _normalize(x):
+    """:func:`_power_of_two` of ``x`` where some part of it lies above ``2^SAFE_EXPONENT``.
+
+    The locate pass samples in single precision: a series above ~1e38 overflows there (and
+    ``p p''`` of the refinement in double beyond ~1e150), and then refines the wrong lobe,
+    silently low. Two whole-array reductions decide; returns the exponents, or None.
+    """
+    v = x.view(float)
+    limit = 2.0**SAFE_EXPONENT
+    if v.size == 0 or (v.max() <= limit and -v.min() <= limit):
+        return None
+    return _power_of_two(x)
 
 
 def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int = -2):
@@ -319,10 +368,14 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     return best
 
 
-def _extremes(space, count, harmonics, n, tables):
+def _extremes(space, count, harmonics, n, tables, scaled=False):
     """:func:`periodic_extremes` of ``space[:count]`` (series, harmonic) complex (changed):
-    (series,). The rows after ``count`` are room for the competing lobes' copies."""
+    (series,). The rows after ``count`` are room for the competing lobes' copies. Series far
+    above float32's range are scaled first (:func:`_normalize`); those whose maximum comes
+    out below ``2^-SAFE_EXPONENT`` (their float32 samples losing bits, or zero) are done
+    again scaled (``scaled``: already, no second check)."""
     x = space[:count]
+    exponent = None if scaled else _normalize(x)
     shift = _static_shift(x, harmonics)
     space32 = np.empty(space.shape, np.complex64)
     x32 = space32[:count]
@@ -355,6 +408,16 @@ def _extremes(space, count, harmonics, n, tables):
             best[more] = _other_lobes(x[more], harmonics, n, tables, best[more],
                                       curvature[more] + _round_off(n) * value[0, more],
                                       [index[0, more], index[1, more]])
+    if not scaled:
+        low = np.flatnonzero(best < 2.0**-SAFE_EXPONENT)
+        low = low[np.any(x[low] != 0, axis=1)]
+        if low.size:
+            again = np.empty((low.size + low.size // 4 + 1, harmonics.size), complex)
+            again[:low.size] = x[low]
+            power = _power_of_two(again[:low.size])
+            best[low] = np.ldexp(_extremes(again, low.size, harmonics, n, tables, True), power)
     if shift is not None:
         best += shift
+    if exponent is not None:
+        best = np.ldexp(best, exponent)
     return best
