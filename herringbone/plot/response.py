@@ -208,6 +208,8 @@ def plot_response(result, title: str | None = None):
         dashed when the set is double-helical.
     """
     ds = result.dataset
+    if (np.diff(ds["mesh_frequency"].values) < 0).any():  # drawn along frequency, not input order
+        ds = ds.sortby("mesh_frequency")
     sides = list(dict.fromkeys(str(s) for s in ds["side"].values))
     fig, axes = figure(2, 2, figsize=(12, 6.5), sharex=True)
     f = ds["mesh_frequency"].values

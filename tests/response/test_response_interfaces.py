@@ -54,3 +54,28 @@ def test_unsorted_sweep_has_the_sorted_sweeps_peaks(phasing_sets):
                           d["peak_mesh"].values.tolist(), strict=True))
 
     assert peaks(shuffled) == peaks(ds)
+
+
+def test_unsorted_sweep_plots_along_frequency(phasing_sets):
+    """The response figure draws each curve along increasing mesh frequency whatever the
+    sweep's order (it drew a zigzag in the given order), with the sorted sweep's values."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from herringbone.results.response import ResponseResult
+
+    _, model, modes = phasing_sets["sondkar2012"]
+    f = np.linspace(0.0, 6000.0, 61)
+    perm = np.random.default_rng(4).permutation(f.size)
+    shuffled = forced_response(model, f[perm], modal=modes, element_forces=False)
+    sorted_fig = ResponseResult(shuffled.dataset.sortby("mesh_frequency")).plot()
+    fig = shuffled.plot()
+    for ax, ref in zip(fig.axes, sorted_fig.axes, strict=True):
+        for line, want in zip(ax.get_lines(), ref.get_lines(), strict=True):
+            x = np.asarray(line.get_xdata(), dtype=float)
+            assert np.all(np.diff(x) > 0)
+            np.testing.assert_array_equal(line.get_ydata(), want.get_ydata())
+    plt.close(fig)
+    plt.close(sorted_fig)
