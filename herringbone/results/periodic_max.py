@@ -359,13 +359,18 @@ def periodic_extremes(amplitudes: np.ndarray, harmonics: np.ndarray, axis: int =
     for lo in range(0, shape[0], rows):
         part = a[lo:lo + rows]
         count = part.size // harmonics.size
-        # A copy (changed there), with room for the competing lobes (a tenth of the series
-        # on the sweeps; more take a concatenation).
-        space = np.empty((count + count // 4 + 1, harmonics.size), complex)
+        space = _space(count, harmonics.size)  # a copy (changed there)
         space[:count].reshape(part.shape)[...] = part
         best[lo:lo + rows] = _extremes(space, count, harmonics, n,
                                        tables).reshape(part.shape[:-1])
     return best
+
+
+def _space(count: int, size: int) -> np.ndarray:
+    """Room for ``count`` series of ``size`` harmonics (complex) and for the copies of their
+    competing lobes after them (a tenth of the series on the sweeps; more take a
+    concatenation in :func:`_extremes`)."""
+    return np.empty((count + count // 4 + 1, size), complex)
 
 
 def _extremes(space, count, harmonics, n, tables, scaled=False):
@@ -403,16 +408,16 @@ def _extremes(space, count, harmonics, n, tables, scaled=False):
     need = np.flatnonzero(second != np.inf)
     if need.size:
         slack = curvature[need] + _round_off(n) * value[0, need]
-        more = need[value[2, need] + slack >= best[need]]
+        third = value[2, need] + slack >= best[need]
+        more = need[third]
         if more.size:  # a third lobe, and perhaps more (a pure harmonic l has 2 l)
-            best[more] = _other_lobes(x[more], harmonics, n, tables, best[more],
-                                      curvature[more] + _round_off(n) * value[0, more],
+            best[more] = _other_lobes(x[more], harmonics, n, tables, best[more], slack[third],
                                       [index[0, more], index[1, more]])
     if not scaled:
         low = np.flatnonzero(best < 2.0**-SAFE_EXPONENT)
         low = low[np.any(x[low] != 0, axis=1)]
         if low.size:
-            again = np.empty((low.size + low.size // 4 + 1, harmonics.size), complex)
+            again = _space(low.size, harmonics.size)
             again[:low.size] = x[low]
             power = _power_of_two(again[:low.size])
             best[low] = np.ldexp(_extremes(again, low.size, harmonics, n, tables, True), power)
