@@ -55,9 +55,15 @@ class RunSummary:
     store_phase_s: float = 0.0  # the log's ``elapsed_s``: without the lock and store repair
 
     @property
+    def run_wall_s(self) -> float:
+        """The wall time the run log's figures are over (its ``elapsed_s``, since submission;
+        the whole command's where that is not known)."""
+        return self.store_phase_s or self.elapsed_s
+
+    @property
     def cases_per_s(self) -> float:
-        """As the run log's ``cases_per_s`` (over its ``elapsed_s``, since submission)."""
-        wall = self.store_phase_s or self.elapsed_s
+        """As the run log's ``cases_per_s``."""
+        wall = self.run_wall_s
         return self.computed / wall if wall > 0 else 0.0
 
     def line(self) -> str:
@@ -74,9 +80,8 @@ class RunSummary:
         time of the cases (in their workers) and of the driver (this process: storing,
         and the scheduler of an in-process Dask cluster)."""
         n = max(self.computed, 1)
-        wall = self.store_phase_s or self.elapsed_s
         return (
-            f"run cost: {self.cases_per_s:.2f} cases/s, {1e3 * wall / n:.1f} ms "
+            f"run cost: {self.cases_per_s:.2f} cases/s, {1e3 * self.run_wall_s / n:.1f} ms "
             f"wall per case (compute {1e3 * self.compute_s / n:.1f} ms per case, summed over "
             f"workers; store {1e3 * self.store_s / n:.1f} ms per case; CPU: case "
             f"{1e3 * self.compute_cpu_s / n:.1f} ms, driver {1e3 * self.driver_cpu_s / n:.1f} "
