@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from herringbone.plot.campbell import plot_campbell
+from herringbone.plot.response import along_frequency
 from herringbone.plot.style import figure
 from herringbone.results.labels import mesh_for
 
@@ -25,7 +26,7 @@ def plot_response_pair(star, planetary, meshes=("sp1L", "rp1L")):
     axes = np.atleast_1d(axes)
     for ax, mesh in zip(axes, meshes, strict=True):
         for result, style, label in ((star, "-", "star"), (planetary, "--", "planetary")):
-            ds = result.dataset
+            ds = along_frequency(result.dataset)
             curve = ds["force_max"].sel(mesh=mesh_for(ds["mesh"].values, mesh)).values
             ax.plot(ds["mesh_frequency"].values, curve, style, lw=1.0,
                     label=f"{label} ({ds.attrs.get('gear_set', '')})")

@@ -11,7 +11,14 @@ from __future__ import annotations
 import numpy as np
 
 from herringbone.plot.campbell import FAMILY_COLOURS
-from herringbone.plot.response import KIND_NAMES, QUANTITIES, SIDE_NAMES, _peaks_on, mesh_curve
+from herringbone.plot.response import (
+    KIND_NAMES,
+    QUANTITIES,
+    SIDE_NAMES,
+    _peaks_on,
+    along_frequency,
+    mesh_curve,
+)
 
 DASHES = {"forward": "solid", "backward": "dash", "none": "dot"}
 
@@ -51,7 +58,7 @@ def sweep_figure(cases: dict, quantity: str = "force_max", panels=None, title: s
     palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"]
     for row, (kind, side) in enumerate(panels, start=1):
         for k, (label, result) in enumerate(cases.items()):
-            ds = result.dataset
+            ds = along_frequency(result.dataset)
             colour = palette[k % len(palette)]
             f = ds["mesh_frequency"].values
             y = mesh_curve(ds, quantity, kind, side)

@@ -23,6 +23,14 @@ KIND_NAMES = {"sp": "sun-planet", "rp": "ring-planet"}
 SIDE_NAMES = {"L": "left", "R": "right", "": ""}
 
 
+def along_frequency(ds):
+    """``ds`` in order of increasing mesh frequency (a sweep may be given in any order; its
+    curves are drawn along frequency, not in the given order)."""
+    if (np.diff(ds["mesh_frequency"].values) < 0).any():
+        return ds.sortby("mesh_frequency")
+    return ds
+
+
 def mesh_curve(ds, quantity: str, kind: str, side: str) -> np.ndarray:
     """Max over planets of ``quantity`` on the meshes of ``kind`` and ``side``, (frequency,)."""
     mask = (ds["kind"].values == kind) & (ds["side"].values == side)
@@ -130,7 +138,7 @@ def plot_sweep(
         top = 0.0
         curves = []
         for name, result in cases.items():
-            ds = result.dataset
+            ds = along_frequency(result.dataset)
             y = _panel_curve(ds, quantity, panel)
             f = ds["mesh_frequency"].values
             (line,) = ax.plot(f, y, lw=1.2, label=name)
@@ -207,9 +215,7 @@ def plot_response(result, title: str | None = None):
         2 x 2 panels (rows: max force, dynamic factor; columns: sp, rp); right-side meshes
         dashed when the set is double-helical.
     """
-    ds = result.dataset
-    if (np.diff(ds["mesh_frequency"].values) < 0).any():  # drawn along frequency, not input order
-        ds = ds.sortby("mesh_frequency")
+    ds = along_frequency(result.dataset)
     sides = list(dict.fromkeys(str(s) for s in ds["side"].values))
     fig, axes = figure(2, 2, figsize=(12, 6.5), sharex=True)
     f = ds["mesh_frequency"].values

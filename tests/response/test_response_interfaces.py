@@ -79,3 +79,20 @@ def test_unsorted_sweep_plots_along_frequency(phasing_sets):
             np.testing.assert_array_equal(line.get_ydata(), want.get_ydata())
     plt.close(fig)
     plt.close(sorted_fig)
+    # The comparison figure and the star/planetary pair draw along frequency too.
+    from herringbone.plot.carrier import plot_response_pair
+    from herringbone.plot.response import plot_sweep
+
+    for make in (lambda r: plot_sweep({"a": r, "b": r}),
+                 lambda r: plot_response_pair(r, r)):
+        fig = make(shuffled)
+        for ax in fig.axes:
+            for line in ax.get_lines():
+                x = np.asarray(line.get_xdata(), dtype=float)
+                if x.size > 2:  # the curves (not peak marks)
+                    assert np.all(np.diff(x) > 0)
+        plt.close(fig)
+    from herringbone.plot.interactive import sweep_figure
+
+    for trace in sweep_figure({"a": shuffled}).data:
+        assert np.all(np.diff(np.asarray(trace.x, dtype=float)) > 0)
